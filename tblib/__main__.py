@@ -1,4 +1,5 @@
-"""Command line: ``python -m tblib figures --out DIR`` writes every reproduced thesis figure."""
+"""Command line: ``python -m tblib figures --out DIR`` writes every reproduced thesis figure;
+``python -m tblib lab-setup`` prepares JupyterLab for the apps (:mod:`tblib.labserver`)."""
 
 from __future__ import annotations
 
@@ -41,6 +42,17 @@ def figures(out: pathlib.Path, only: list[str] | None, dpi: int) -> int:
     return 0
 
 
+def lab_setup(parser: argparse.ArgumentParser, prefix: pathlib.Path) -> int:
+    from . import labserver
+
+    try:
+        path = labserver.enable(prefix)
+    except (ValueError, OSError) as error:
+        parser.error(f"--prefix: {error}")
+    print(f"tblib.labserver enabled for the Jupyter servers of {prefix} (wrote {path})")
+    return 0
+
+
 def main(argv: list[str] | None = None) -> int:
     parser = argparse.ArgumentParser(
         prog="python -m tblib",
@@ -56,7 +68,15 @@ def main(argv: list[str] | None = None) -> int:
     drawing.add_argument("--only", nargs="+", metavar="NUMBER", help="only these figures, e.g. --only 3-1 3-9")
     drawing.add_argument("--dpi", type=int, default=110,
                          help=f"resolution of the PNG files, {DPI_RANGE[0]} … {DPI_RANGE[1]} (default 110)")
+    lab = commands.add_parser(
+        "lab-setup", help="enable the course's Jupyter server extension (apps answer ~40 ms sooner)",
+        description="Enable tblib.labserver for every Jupyter server of this environment: kernel "
+                    "messages reach the browser without Nagle's delay (about 40 ms a slider move).")
+    lab.add_argument("--prefix", type=pathlib.Path, default=pathlib.Path(sys.prefix),
+                     help="the Python environment to set up (default: this one, %(default)s)")
     args = parser.parse_args(argv)
+    if args.command == "lab-setup":
+        return lab_setup(lab, args.prefix)
     if not DPI_RANGE[0] <= args.dpi <= DPI_RANGE[1]:
         drawing.error(f"--dpi must lie in {DPI_RANGE[0]} … {DPI_RANGE[1]}, got {args.dpi}")
     if args.out.exists() and not args.out.is_dir():

@@ -40,7 +40,7 @@ from IPython import get_ipython
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from IPython.display import display
 
-from . import plots, studies
+from . import _frames, plots, studies
 from .beam import Beam
 from .carriage import Carriage
 
@@ -83,6 +83,13 @@ class FigureApp:
         peak of every line of the first panel.
     prepare : callable, optional
         ``prepare(figure)``: changes to the figure before its layout is frozen (e.g. log axes).
+    legend_label : callable, optional
+        ``legend_label(label) -> str``: the legend entry of a line whose label in the data is
+        ``label``; default: the label itself. Apps whose labels repeat the slider values
+        ("this case, 150 km/h") give fixed entries here: the values are in the sliders and in
+        the readout (which reads the data's labels), and a legend that keeps its text is never
+        re-rendered (text is the slowest part of an update: about 5 ms a legend, three times
+        the lines).
 
     Notes
     -----
@@ -94,7 +101,9 @@ class FigureApp:
       and labels, kept as the background; an update restores it, draws the lines and legends
       on it and blits (with ipympl only the changed pixels travel to the browser);
     * only when a line leaves its axes, or shrinks to less than half of them, are the limits
-      reset (with a margin) and the figure fully redrawn.
+      reset (with a margin) and the figure fully redrawn;
+    * with ipympl the frames go to the browser through a faster PNG encoder
+      (:mod:`tblib._frames`).
 
     An update slower than :data:`SLOW_UPDATE` shows "computing …" in the readout while the next
     one runs; ``update_times`` lists how long each update took in the kernel (s) and
@@ -103,8 +112,10 @@ class FigureApp:
     """
 
     def __init__(self, spec: plots.FigureSpec, sliders: dict, parameters: Callable[[dict], dict] | None = None,
-                 readout: Callable[[list], str] | None = None, prepare: Callable | None = None):
+                 readout: Callable[[list], str] | None = None, prepare: Callable | None = None,
+                 legend_label: Callable[[str], str] | None = None):
         self.spec, self.sliders = spec, dict(sliders)
+        self._legend_label = legend_label
         self._parameters = parameters or (lambda values: values)
         self._readout = readout or functools.partial(peak_readout, unit=axis_unit(spec.ylabels[0]))
         self.message = widgets.HTML()
@@ -115,6 +126,10 @@ class FigureApp:
             self._compute_time = time.perf_counter() - start
             self.figure = plots.draw_panels(panels, spec.xlabels, spec.ylabels, spec.titles,
                                             suptitle=spec.title)
+            if legend_label is not None:
+                self._relabel()
+                for ax in self.figure.axes:
+                    plots.legend(ax)
             if prepare is not None:
                 prepare(self.figure)
         self.interactive = isinstance(self.figure.canvas, widgets.DOMWidget)
@@ -127,6 +142,7 @@ class FigureApp:
             canvas = self.figure.canvas
             canvas.header_visible = False
             canvas.resizable = False  # a resize would need the layout engine again
+            _frames.install(canvas)
             view = canvas
         else:
             plt.close(self.figure)  # shown through the Output below, never by a later plt.show()
@@ -173,6 +189,7 @@ class FigureApp:
         self.message.value = ""
         legends = self._legend_entries()
         plots.set_lines(self.figure, panels)
+        self._relabel()
         rescaled = [_fit_limits(ax) for ax in self.figure.axes]
         relabelled = self._legend_entries() != legends
         if relabelled:
@@ -209,6 +226,12 @@ class FigureApp:
         self.figure.set_layout_engine("none")
         for artist in self._animated():
             artist.set_animated(True)
+
+    def _relabel(self) -> None:
+        if self._legend_label is not None:
+            for ax in self.figure.axes:
+                for line in ax.get_lines():
+                    line.set_label(self._legend_label(line.get_gid()))
 
     def _animated(self) -> list:
         return [artist for ax in self.figure.axes for artist in (*ax.get_lines(), ax.get_legend()) if artist]
@@ -413,7 +436,13 @@ def parameter_app(*names: str) -> FigureApp:
         speed = from_kmh(v["speed"]) if "speed" in v else studies.THESIS_SPEED
         return {"speed": speed, "car": _carriage(**changes)}
 
-    return FigureApp(plots.EXTRA_FIGURES["variant"], {name: available[name][0] for name in names}, parameters)
+    return FigureApp(plots.EXTRA_FIGURES["variant"], {name: available[name][0] for name in names}, parameters,
+                     legend_label=_variant_legend)
+
+
+def _variant_legend(label: str) -> str:
+    """"this case, Mc = 80 t, 150 km/h" → "this case (sliders)": the values are on the sliders."""
+    return f"{plots.VARIANT_LABEL} (sliders)" if label.startswith(plots.VARIANT_LABEL) else label
 
 
 def hslm_app() -> FigureApp:
@@ -448,7 +477,13 @@ def comfort_app() -> FigureApp:
 
     sliders = {"ks": slider("secondary stiffness k_s (kN/m)", 566.0, 100.0, 6000.0, 10.0),
                "cs": slider("secondary damping c_s (kN·s/m)", 26.24, 1.0, 150.0, 1.0)}
-    return FigureApp(plots.EXTRA_FIGURES["comfort"], sliders, parameters, readout=_comfort_readout)
+    return FigureApp(plots.EXTRA_FIGURES["comfort"], sliders, parameters, readout=_comfort_readout,
+                     legend_label=_comfort_legend)
+
+
+def _comfort_legend(label: str) -> str:
+    """"worst car of 2: k_s = 576 kN/m, c_s = 26.2 kN·s/m" → "worst car of 2: k_s, c_s of the sliders"."""
+    return re.sub(r"k_s = .*$", "k_s, c_s of the sliders", label)
 
 
 def _comfort_readout(panels) -> str:
@@ -474,7 +509,13 @@ def kinematics_app() -> FigureApp:
     sliders = {"speed": slider("speed (km/h)", 100.0, 20.0, 400.0, 10.0),
                "model": widgets.ToggleButtons(options=KINEMATICS_MODELS, value="MMM", description="model",
                                               style={"description_width": "4em"})}
-    return FigureApp(plots.EXTRA_FIGURES["convective"], sliders, parameters, readout=_kinematics_readout)
+    return FigureApp(plots.EXTRA_FIGURES["convective"], sliders, parameters, readout=_kinematics_readout,
+                     legend_label=_without_speed)
+
+
+def _without_speed(label: str) -> str:
+    """"MMM, thesis kinematics, 110 km/h" → "MMM, thesis kinematics": the speed is on its slider."""
+    return re.sub(r", [0-9.]+ km/h$", "", label)
 
 
 def _kinematics_readout(panels) -> str:

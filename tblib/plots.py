@@ -237,6 +237,10 @@ def _thesis_case(model: str) -> Result:
     return studies.compare_models((model,))[model]
 
 
+#: How :func:`panels_variant` labels the changed case ("this case, Mc = 80 t, 150 km/h").
+VARIANT_LABEL = "this case"
+
+
 def panels_variant(speed: float = studies.THESIS_SPEED, car: Carriage | None = None, model: str = "TBDIM",
                    n_modes: int = 5) -> Panels:
     """One model with changed speed or carriage against the thesis case (Table 2, 100 km/h):
@@ -244,7 +248,7 @@ def panels_variant(speed: float = studies.THESIS_SPEED, car: Carriage | None = N
     reference = _thesis_case(model)
     variant = studies.compare_models((model,), car=car, speed=speed, n_modes=n_modes)[model]
     changes = "".join(f"{change}, " for change in _carriage_changes(car))
-    runs = {"Table 2, 100 km/h": reference, f"this case, {changes}{speed * 3.6:.0f} km/h": variant}
+    runs = {"Table 2, 100 km/h": reference, f"{VARIANT_LABEL}, {changes}{speed * 3.6:.0f} km/h": variant}
     panels = [_lines(runs, normalised=True)]
     if "z" in variant.vehicle.dof_names:
         panels.append(_lines(runs, quantity="z", normalised=True))

@@ -54,7 +54,8 @@ def test_speed_slider_gives_exactly_a_direct_run(beam, car):
     res = tblib.simulate(tblib.models.tbdim(car), beam, 150.0 / 3.6, n_modes=5, dt=1e-3)
     midspan, car_body = app.figure.axes
     line = midspan.get_lines()[1]
-    assert line.get_label() == "this case, 150 km/h"
+    assert line.get_gid() == "this case, 150 km/h"
+    assert line.get_label() == "this case (sliders)"  # the legend keeps its text: no re-rendering
     assert np.array_equal(line.get_xdata(), res.t_normalised)
     assert np.array_equal(line.get_ydata(), res.midspan * 1e3)
     assert np.array_equal(car_body.get_lines()[1].get_ydata(), res.dof("z") * 1e3)
@@ -134,7 +135,8 @@ def test_kinematics_app_gives_exactly_two_direct_runs(beam, car):
     exact = tblib.simulate(tblib.models.tbdim(car), beam, 300.0 / 3.6, n_modes=5, dt=1e-3, convective=True)
     midspan, difference = app.figure.axes
     first, second = midspan.get_lines()
-    assert first.get_label() == "TBDIM, thesis kinematics, 300 km/h"
+    assert first.get_gid() == "TBDIM, thesis kinematics, 300 km/h"
+    assert first.get_label() == "TBDIM, thesis kinematics"  # the speed is on its slider
     assert not np.array_equal(first.get_ydata(), before[0])
     assert np.array_equal(first.get_xdata(), thesis.t) and np.array_equal(first.get_ydata(), thesis.midspan * 1e3)
     assert np.array_equal(second.get_ydata(), exact.midspan * 1e3)
@@ -227,18 +229,43 @@ def test_the_layout_is_frozen_after_the_first_draw():
     assert [ax.get_position().bounds for ax in app.figure.axes] == positions
 
 
-def test_a_small_move_blits_only_the_lines_and_gives_the_pixels_of_a_full_draw(monkeypatch):
-    app = apps.parameter_app("speed")
+def waves(amplitude=1.0):
+    """Two panels whose first line is labelled with the slider's value."""
+    x = np.linspace(0.0, 1.0, 200)
+    lines = {f"amplitude {amplitude:.2f}": (x, amplitude * np.sin(2 * np.pi * x)), "reference": (x, np.cos(x))}
+    return [lines, dict(lines)]
+
+
+def test_a_small_move_that_relabels_blits_only_lines_and_legends_and_gives_the_pixels_of_a_full_draw(monkeypatch):
+    spec = tblib.plots.FigureSpec("waves", "Two waves", waves, ("x (-)",), ("y (-)",))
+    app = apps.FigureApp(spec, {"amplitude": apps.slider("amplitude (-)", 1.0, 0.5, 1.5, 0.01)})
     canvas = app.figure.canvas
     canvas.draw()  # the browser's first draw
     full = counting(monkeypatch, canvas, "draw")
-    app.sliders["speed"].value = 105.0  # the curves stay inside the axes
+    app.sliders["amplitude"].value = 1.02  # a new label, and curves that stay inside the axes
     assert (len(full), app.full_draws) == (0, 0)
     blitted = np.asarray(canvas.buffer_rgba()).copy()
     monkeypatch.undo()
     canvas.draw()  # everything, with the animated lines painted by the draw callback
     assert np.array_equal(blitted, np.asarray(canvas.buffer_rgba()))
-    assert app.figure.axes[0].get_legend().get_texts()[1].get_text() == "this case, 105 km/h"
+    assert app.figure.axes[1].get_legend().get_texts()[0].get_text() == "amplitude 1.02"
+
+
+@pytest.mark.parametrize("factory, args, name, value", [
+    (apps.parameter_app, ("speed",), "speed", 105.0), (apps.parameter_app, ("ks", "cs"), "cs", 27.0),
+    (apps.kinematics_app, (), "speed", 110.0), (apps.comfort_app, (), "ks", 576.0)])
+def test_legends_that_would_repeat_a_slider_keep_their_text_and_the_readout_gives_the_value(
+        factory, args, name, value):
+    app = factory(*args)
+    app.figure.canvas.draw()
+    legends = [ax.get_legend() for ax in app.figure.axes]
+    texts = [[text.get_text() for text in legend.get_texts()] for legend in legends]
+    app.sliders[name].value = value
+    assert [ax.get_legend() for ax in app.figure.axes] == legends  # never rebuilt
+    assert [[text.get_text() for text in legend.get_texts()] for legend in legends] == texts
+    assert f"{value:.0f} " in app.status.value, app.status.value  # the data's label, with the value
+    shown = [line.get_label() for ax in app.figure.axes for line in ax.get_lines()]
+    assert not any(f"{value:.0f} " in label for label in shown), shown
 
 
 def test_a_move_that_keeps_the_labels_redraws_only_inside_the_axes_and_gives_the_pixels_of_a_full_draw():

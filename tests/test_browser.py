@@ -6,11 +6,12 @@ notebooks, and
 * runs all cells of notebook 08, moves its speed slider with the keyboard and checks that the
   figure really changed (canvas pixels), that the readout shows the new value, and that no
   error output or browser-console error appeared;
-* runs one generated notebook holding the app cells of notebooks 01, 03–10 and 12–14 (their
+* runs one generated notebook holding the app cells of notebooks 01, 03–10 and 12–17 (their
   sources exactly, extracted from the notebooks; running the whole notebooks would take
   minutes for the sweeps of 12 and 13 before an app appears), moves the first slider of every
-  app by keyboard and measures key press → new canvas pixels (median of PRESSES presses) against a
-  bare Agg redraw of the same figure in the same kernel; the table is printed;
+  app by keyboard, with only that app's output shown, and measures key press → new canvas pixels
+  (median of PRESSES presses) against a bare Agg redraw of the same figure in the same kernel;
+  the table is printed;
 * executes a small notebook with nbconvert, opens it without a kernel and checks that every app
   shows its picture (no widget text, no widget error), then runs it and checks that the live
   app replaces the picture.
@@ -76,15 +77,20 @@ def jupyterlab():
     root = home / "root"
     shutil.copytree(ROOT / "notebooks", root / "notebooks")
     port = free_port()
-    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])), JUPYTER_CONFIG_DIR=str(config), JUPYTERLAB_WORKSPACES_DIR=str(home / "workspaces"),
-               JUPYTERLAB_SETTINGS_DIR=str(home / "settings"),
-               JUPYTER_RUNTIME_DIR=str(home / "runtime"), MPLBACKEND="")
-    env.pop("MPLBACKEND")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(filter(None, [str(ROOT), os.environ.get("PYTHONPATH")])),
+               JUPYTER_CONFIG_DIR=str(config), JUPYTERLAB_WORKSPACES_DIR=str(home / "workspaces"),
+               JUPYTERLAB_SETTINGS_DIR=str(home / "settings"), JUPYTER_RUNTIME_DIR=str(home / "runtime"))
+    env.pop("MPLBACKEND", None)
+    log_path = home / "server.log"
+    log = log_path.open("wb")  # a file, not a pipe: a pipe nobody reads stops the server when full
+    # tblib.labserver as `python -m tblib lab-setup` (README command 1) enables it, whatever
+    # this environment's configuration says
     server = subprocess.Popen(
         [sys.executable, "-m", "jupyterlab", "--no-browser", f"--ServerApp.port={port}", "--ServerApp.ip=127.0.0.1",
          "--IdentityProvider.token=", "--ServerApp.password=", f"--ServerApp.root_dir={root}",
-         "--LabApp.expose_app_in_browser=True", "--ServerApp.port_retries=0", "--ServerApp.allow_root=True"],
-        env=env, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, cwd=ROOT)
+         "--LabApp.expose_app_in_browser=True", "--ServerApp.port_retries=0", "--ServerApp.allow_root=True",
+         "--ServerApp.jpserver_extensions=tblib.labserver=True"],
+        env=env, stdout=subprocess.DEVNULL, stderr=log, cwd=ROOT)
     url = f"http://127.0.0.1:{port}"
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline:
@@ -93,14 +99,15 @@ def jupyterlab():
             break
         except OSError:
             if server.poll() is not None:
-                message = server.stderr.read().decode()[-2000:]
-                server.stderr.close()
-                raise RuntimeError(f"JupyterLab did not start: {message}")
+                log.close()
+                raise RuntimeError(f"JupyterLab did not start: {log_path.read_text()[-2000:]}")
             time.sleep(0.3)
     else:
         server.terminate()
-        server.stderr.close()
+        log.close()
         raise RuntimeError("JupyterLab did not answer within 60 s")
+    assert "tblib.labserver: kernel websockets send without Nagle" in log_path.read_text(), \
+        f"the course's server extension did not load: {log_path.read_text()[-2000:]}"
     yield url, root
     server.terminate()
     try:
@@ -108,7 +115,7 @@ def jupyterlab():
     except subprocess.TimeoutExpired:
         server.kill()
         server.wait()
-    server.stderr.close()
+    log.close()
     shutil.rmtree(home, ignore_errors=True)
 
 
@@ -207,7 +214,7 @@ def open_notebook(browser, url, notebook):
     return context, page, console_errors
 
 
-def test_app_answers_the_keyboard_in_jupyterlab(jupyterlab, browser, tmp_path_factory):
+def test_app_answers_the_keyboard_in_jupyterlab(jupyterlab, browser, tmp_path_factory, capsys):
     notebook, slider_label = "notebooks/08_effect_of_speed.ipynb", "speed (km/h)"
     url, _ = jupyterlab
     shots = tmp_path_factory.mktemp("screenshots")
@@ -255,6 +262,20 @@ def test_app_answers_the_keyboard_in_jupyterlab(jupyterlab, browser, tmp_path_fa
 
     assert float(readout.inner_text()) == expected
     assert fraction >= 0.002, f"the figure did not change after moving the slider ({fraction:.4%} of pixels)"
+
+    # the latency in the notebook itself, as a student has it (the table below has every app)
+    page.evaluate(KERNEL_QUIET)
+    drawing = page.locator(".jupyter-matplotlib-canvas-div").last.locator("canvas").first  # not the overlay
+    times = []
+    for press in range(PRESSES):
+        drawing.evaluate(WATCH_CANVAS)
+        page.keyboard.press("ArrowLeft" if press % 2 == 0 else "ArrowRight")
+        times.append(page.evaluate("() => window.tblibLatency"))
+        page.wait_for_function(KERNEL_IDLE, timeout=30000)
+        page.wait_for_timeout(300)
+    with capsys.disabled():
+        print(f"\nnotebook 08 itself, {slider_label} slider: key press → new pixels "
+              f"{[round(t) for t in times]} ms (median {sorted(times)[len(times) // 2]:.0f} ms)")
     assert page.locator(ERROR_OUTPUTS).count() == 0, "an error or a warning appeared in an output"
     assert "⚠" not in page.locator(".widget-html-content").all_inner_texts().__str__()
     assert not console_errors, f"browser console errors: {console_errors}"
@@ -325,7 +346,8 @@ def agg_timing(k):
 #: Resolves, at the first change of the canvas pixels after the next key press, with the time
 #: from the key press (ms). ipympl paints every new frame with drawImage on the canvas: the
 #: pixels are compared right after each paint (and, in case a paint went another way, every
-#: 20 ms).
+#: 100 ms: reading back the canvas costs the page 2–4 ms each time, which a tighter poll would
+#: add to what it measures).
 WATCH_CANVAS = """(canvas) => {
   const context = canvas.getContext('2d');
   const signature = () => {
@@ -357,9 +379,19 @@ WATCH_CANVAS = """(canvas) => {
       check();
       if (done) return;
       if (performance.now() > deadline) reject(new Error('no new canvas pixels within 60 s'));
-      else setTimeout(poll, 20);
+      else setTimeout(poll, 100);
     };
     poll();
+  });
+}"""
+
+
+#: Hides the outputs of every code cell but the ``k``-th (all shown again for ``null``): a
+#: notebook of the course holds one or two live apps, not the sixteen of the generated notebook,
+#: whose live canvases would each add to the page's layout, paint and compositing every frame.
+SHOW_ONE_OUTPUT = """(k) => {
+  window.tblibPanel.content.widgets.forEach((cell, j) => {
+    if (cell.model.type === 'code') cell.outputHidden = k !== null && j !== k;
   });
 }"""
 
@@ -379,6 +411,7 @@ def test_every_app_answers_fast(jupyterlab, browser, tmp_path_factory, capsys):
     cells = page.locator(".jp-Cell")
     rows = []
     for k, (name, _) in enumerate(names):
+        page.evaluate(SHOW_ONE_OUTPUT, k + 1)
         cell = cells.nth(k + 1)
         slider = cell.locator(".widget-slider").first
         label = slider.locator("label").inner_text()
@@ -418,6 +451,7 @@ def test_every_app_answers_fast(jupyterlab, browser, tmp_path_factory, capsys):
             print(f"{number:9} {label:34} {latency:8.0f} ms {constrained:8.0f} ms {plain:7.0f} ms "
                   f"{latency / constrained:6.2f} {latency / plain:11.2f}")
     print(f"screenshot: {shots / 'all_apps_08_after.png'}")
+    page.evaluate(SHOW_ONE_OUTPUT, None)
     errors = page.locator(ERROR_OUTPUTS).all_inner_texts()
     assert not errors, f"an error or a warning appeared in an output: {errors}"
     assert "⚠" not in str(page.locator(".widget-html-content").all_inner_texts())
