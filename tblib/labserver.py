@@ -16,7 +16,7 @@ works with any kernel connection class the server is configured with.
 environment, with the file a packaged server extension would install
 (``etc/jupyter/jupyter_server_config.d/``; an editable install, as the course's, installs no
 such files). ``jupyter server extension list`` then shows it; ``jupyter server extension
-disable tblib.labserver`` turns it off.
+disable --sys-prefix tblib.labserver`` turns it off.
 """
 
 from __future__ import annotations
