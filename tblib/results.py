@@ -206,8 +206,10 @@ class Result:
         P_j(t) - μ_j ẅ_j + (forces of the springs standing on wheel j): on the span this is what
         loads the beam; before entry and after exit it is the force on the rigid approach.
         """
-        _, S = self.vehicle.spring_matrices()
         loads = self.vehicle.wheel_loads(self.t)
+        if self.vehicle.is_moving_force and not self.vehicle.springs:
+            return np.array(loads)  # nothing but the loads: no wheel motion to compute
+        _, S = self.vehicle.spring_matrices()
         return loads - self.vehicle.unsprung_masses * self.wheel_motion[2] + self.spring_forces @ S
 
     @property

@@ -235,3 +235,14 @@ def test_result_records_its_inputs(thesis_runs, beam):
     assert res.beam is beam
     assert (res.speed, res.dt, res.n_modes, res.convective) == (SPEED, 1e-3, 5, False)
     assert res.q.shape == (res.t.size, 5) and res.y.shape == (res.t.size, 6)
+
+
+@pytest.mark.parametrize("convective", [False, True])
+def test_moving_loads_press_with_their_loads_and_no_wheel_motion_is_computed(beam, convective):
+    train = tblib.trains.hslm("A1")
+    res = tblib.simulate(train, beam, 250 / 3.6, n_modes=5, dt=2e-3, convective=convective)
+    forces = res.contact_forces
+    assert np.array_equal(forces, train.wheel_loads(res.t)) and forces.flags.writeable
+    assert "wheel_motion" not in res.__dict__  # the shortcut: loads only, nothing else to add
+    # the general sum (loads - unsprung mass × wheel acceleration + springs) gives the same
+    assert np.array_equal(forces, forces - train.unsprung_masses * res.wheel_motion[2])
