@@ -148,6 +148,11 @@ class IrregularSystem(System):
 
     track: TrackInput = None
 
+    @classmethod
+    def of(cls, system: System, track: TrackInput) -> "IrregularSystem":
+        """The assembled ``system`` (its arrays, not copies) with its wheels on ``track``."""
+        return cls(**{field.name: getattr(system, field.name) for field in dataclasses.fields(system)}, track=track)
+
     @functools.cached_property
     def _profile_forces(self) -> tuple[np.ndarray, np.ndarray]:
         """h = k ∘ S r + c ∘ S ṙ per spring, (nt, n_springs), and what they and the unsprung

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import warnings
-import dataclasses
 
 import numpy as np
 
@@ -115,8 +114,7 @@ def simulate(vehicle: Vehicle, beam: BridgeModel, speed: float, n_modes: int = 5
     track = {}
     if on_track:
         track["track"] = irregularity_module.TrackInput.of(profile, system.kinematics.position, speed, lead_in)
-        system = irregularity_module.IrregularSystem(
-            **{field.name: getattr(system, field.name) for field in dataclasses.fields(system)}, **track)
+        system = irregularity_module.IrregularSystem.of(system, track["track"])
     solution = newmark(system, beta=beta, gamma=gamma)
     N = n_modes
     return (irregularity_module.IrregularResult if track else Result)(
