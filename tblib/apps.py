@@ -93,8 +93,9 @@ class FigureApp:
 
     Notes
     -----
-    Redraws cost more than the models (a full Agg draw of a two-panel figure takes 0.2–0.3 s,
-    a TBDIM run 5–20 ms), so an update redraws as little as it can:
+    Redraws cost more than the models (a full Agg draw of a two-panel figure with its constrained
+    layout takes about 0.1 s on the 2-core test machine, up to 0.3 s under load; a TBDIM run
+    3–20 ms), so an update redraws as little as it can:
 
     * the layout (constrained) is computed once, at the first draw, and then frozen;
     * the lines and legends are *animated* artists: a full draw paints only the axes, grid
