@@ -288,8 +288,9 @@ APP_NOTEBOOKS = ["01_bridge_model", "03_newmark_and_analytical_check", "04_mcfm_
                  "10_effect_of_suspension", "12_resonance_and_trains", "13_passenger_comfort",
                  "14_exact_kinematics", "15_effect_of_bridge_parameters", "16_track_irregularities",
                  "17_model_complexity_and_comfort"]
-#: Key presses per app (the latency is their median).
-PRESSES = 3
+#: Key presses per app (the latency is their median: one press that rescales the axes, and so
+#: redraws the whole figure, or meets the kernel's garbage collector does not decide it).
+PRESSES = 5
 #: The carriage (TBDIM-type) apps, whose updates must beat a bare Agg redraw.
 CARRIAGE_APPS = {"04", "05", "06", "07", "08", "09", "10", "14"}
 
@@ -442,14 +443,13 @@ def test_every_app_answers_fast(jupyterlab, browser, tmp_path_factory, capsys):
         latency = statistics.median(times)
         printed = page.evaluate(EXECUTE, f"agg_timing({k})")
         agg = json.loads(printed.strip().splitlines()[-1])
-        rows.append((name[:2], label, latency, *agg))
-        print(f"{name[:2]} {label}: {[round(t) for t in times]} ms")
+        rows.append((name[:2], label, latency, *agg, " ".join(f"{t:.0f}" for t in times)))
     with capsys.disabled():  # the latency table belongs in every test log, passed or not
         print(f"\n{'notebook':9} {'slider':34} {'key→pixels':>11} {'Agg+layout':>11} {'Agg plain':>10} "
-              f"{'ratio':>6} {'ratio plain':>11}")
-        for number, label, latency, constrained, plain in rows:
+              f"{'ratio':>6} {'ratio plain':>11}  each press (ms)")
+        for number, label, latency, constrained, plain, presses in rows:
             print(f"{number:9} {label:34} {latency:8.0f} ms {constrained:8.0f} ms {plain:7.0f} ms "
-                  f"{latency / constrained:6.2f} {latency / plain:11.2f}")
+                  f"{latency / constrained:6.2f} {latency / plain:11.2f}  {presses}")
     print(f"screenshot: {shots / 'all_apps_08_after.png'}")
     page.evaluate(SHOW_ONE_OUTPUT, None)
     errors = page.locator(ERROR_OUTPUTS).all_inner_texts()
