@@ -20,7 +20,7 @@ import numpy as np
 #: The first bytes of every PNG file (PNG specification, section 5.2).
 _SIGNATURE = b"\x89PNG\r\n\x1a\n"
 #: The state of matplotlib's web canvas (``backend_webagg_core``) that a frame reads and sets.
-_PROTOCOL = ("_png_is_old", "_last_buff", "_force_full", "set_image_mode", "get_renderer")
+_PROTOCOL = ("get_diff_image", "_png_is_old", "_last_buff", "_force_full", "set_image_mode", "get_renderer")
 
 
 def png_rgba(pixels: np.ndarray, level: int = 1) -> bytes:
@@ -33,6 +33,8 @@ def png_rgba(pixels: np.ndarray, level: int = 1) -> bytes:
     level : int, optional
         zlib compression level, 0–9 (1: fastest that still shrinks long runs of zeros).
     """
+    if isinstance(level, bool) or not isinstance(level, int) or not 0 <= level <= 9:
+        raise ValueError(f"level must be a zlib compression level, an integer 0 … 9, got {level!r}")
     pixels = np.asarray(pixels)
     if pixels.dtype != np.uint8 or pixels.ndim != 3 or pixels.shape[2] != 4:
         raise ValueError(f"pixels must be uint8 of shape (height, width, 4), got {pixels.dtype} {pixels.shape}")
@@ -71,7 +73,7 @@ def frame(canvas) -> bytes | None:
 def install(canvas) -> bool:
     """Give a web canvas (ipympl's) the fast frame encoder; a canvas without matplotlib's web
     protocol (Agg, inline, another version's) is left as it is. Returns whether it was given."""
-    if not all(hasattr(canvas, name) for name in _PROTOCOL) or not hasattr(canvas, "get_diff_image"):
+    if not all(hasattr(canvas, name) for name in _PROTOCOL):
         return False
     canvas.get_diff_image = functools.partial(frame, canvas)
     return True

@@ -34,6 +34,12 @@ def test_anything_but_rgba_bytes_is_refused(pixels):
         _frames.png_rgba(pixels)
 
 
+@pytest.mark.parametrize("level", [-1, 10, 1.5, 1.0, True, "1"])
+def test_a_level_that_is_not_zlibs_is_refused(level):
+    with pytest.raises(ValueError, match=r"level must be a zlib compression level, an integer 0 … 9"):
+        _frames.png_rgba(np.zeros((2, 2, 4), np.uint8), level)
+
+
 def twin_canvases():
     """Two web canvases with the same figure: one with matplotlib's encoder, one with ours."""
     canvases = []
