@@ -69,9 +69,9 @@ def main(argv: list[str] | None = None) -> int:
     drawing.add_argument("--dpi", type=int, default=110,
                          help=f"resolution of the PNG files, {DPI_RANGE[0]} … {DPI_RANGE[1]} (default 110)")
     lab = commands.add_parser(
-        "lab-setup", help="enable the course's Jupyter server extension (apps answer ~40 ms sooner)",
+        "lab-setup", help="enable the course's Jupyter server extension (kernel messages without Nagle's delay)",
         description="Enable tblib.labserver for every Jupyter server of this environment: kernel "
-                    "messages reach the browser without Nagle's delay (about 40 ms a slider move).")
+                    "messages reach the browser without Nagle's delay (up to 40 ms a slider move).")
     lab.add_argument("--prefix", type=pathlib.Path, default=pathlib.Path(sys.prefix),
                      help="the Python environment to set up (default: this one, %(default)s)")
     args = parser.parse_args(argv)

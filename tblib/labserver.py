@@ -5,8 +5,10 @@ leaves Nagle's algorithm on for it: a small message written while the previous o
 acknowledged waits for that acknowledgement, and the browser's TCP stack delays it by up to
 40 ms (delayed ACK; RFC 1122, section 4.2.3.2, and RFC 896). A slider move of an app sends a
 few small messages in a row (the kernel's status, the slider's echo, the new frame, the
-readout), so without this extension each move waits about 40 ms in the network stack: more
-than the model and the redraw together (measured in ``tests/test_browser.py``).
+readout). After a quiet second the browser acknowledges at once and nothing waits; but right
+after other kernel traffic (the browser has just sent and received, and delays its
+acknowledgements) the frame waits: notebook 08's speed slider then answers in 69 ms instead of
+48 ms (medians of 5 presses, ``tests/test_browser.py``, which prints both cases).
 
 The extension sets ``TCP_NODELAY`` on every kernel websocket, which tornado's documentation
 recommends for such traffic (``WebSocketHandler.set_nodelay``). It changes nothing else, and it

@@ -263,19 +263,29 @@ def test_app_answers_the_keyboard_in_jupyterlab(jupyterlab, browser, tmp_path_fa
     assert float(readout.inner_text()) == expected
     assert fraction >= 0.002, f"the figure did not change after moving the slider ({fraction:.4%} of pixels)"
 
-    # the latency in the notebook itself, as a student has it (the table below has every app)
+    # the latency in the notebook itself, as a student has it (the table below has every app):
+    # after a quiet second, and right after other kernel traffic (a request answered just before
+    # the press), where without tblib.labserver the server holds the move's messages for the
+    # browser's delayed acknowledgement (about 25 ms more, measured)
     page.evaluate(KERNEL_QUIET)
     drawing = page.locator(".jupyter-matplotlib-canvas-div").last.locator("canvas").first  # not the overlay
-    times = []
-    for press in range(PRESSES):
+    latencies = {"after a quiet second": [], "right after other kernel traffic": []}
+    for press in range(2 * PRESSES):
         drawing.evaluate(WATCH_CANVAS)
-        page.keyboard.press("ArrowLeft" if press % 2 == 0 else "ArrowRight")
-        times.append(page.evaluate("() => window.tblibLatency"))
+        after_traffic = press % 2 == 1
+        if after_traffic:
+            page.evaluate(EXECUTE, "pass")
+        else:
+            page.wait_for_timeout(1000)
+        page.keyboard.press("ArrowLeft" if press % 4 < 2 else "ArrowRight")
+        latencies[list(latencies)[after_traffic]].append(page.evaluate("() => window.tblibLatency"))
         page.wait_for_function(KERNEL_IDLE, timeout=30000)
         page.wait_for_timeout(300)
     with capsys.disabled():
-        print(f"\nnotebook 08 itself, {slider_label} slider: key press → new pixels "
-              f"{[round(t) for t in times]} ms (median {sorted(times)[len(times) // 2]:.0f} ms)")
+        for when, times in latencies.items():
+            print(f"\nnotebook 08 itself, {slider_label} slider, {when}: key press → new pixels "
+                  f"{[round(t) for t in times]} ms (median {sorted(times)[len(times) // 2]:.0f} ms)", end="")
+        print()
     assert page.locator(ERROR_OUTPUTS).count() == 0, "an error or a warning appeared in an output"
     assert "⚠" not in page.locator(".widget-html-content").all_inner_texts().__str__()
     assert not console_errors, f"browser console errors: {console_errors}"
