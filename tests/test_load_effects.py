@@ -204,3 +204,22 @@ def test_studies_take_a_bridge(car):
     for on_twin, on_beam in zip(*rows):
         assert on_twin["max_midspan_mm"] == pytest.approx(on_beam["max_midspan_mm"], rel=1e-6)
         assert on_twin["max_deck_acceleration"] == pytest.approx(on_beam["max_deck_acceleration"], rel=1e-5)
+
+
+def test_a_trains_load_effects_sum_over_the_wheels_on_the_bridge_only_and_equal_the_sums_over_all():
+    bridge = tblib.bridge_studies.continuous_bridge(2, SPAN)
+    res = tblib.simulate(tblib.trains.hslm("A1"), bridge, 200 / 3.6, n_modes=8, dt=2e-3)
+    points = np.array([5.0, 10.0, 20.0, 30.0])
+    moment, shear, reactions = res.moment(points), res.shear(points), res.reactions
+    assert "psi" not in res.kinematics.__dict__  # no steps × every wheel × modes array was formed
+    # the same sums over every wheel at every step, zero off the bridge
+    forces, positions = load_effects.wheel_forces(res)
+    residual = res.q - (np.einsum("tj,tjn->tn", forces, res.kinematics.psi)
+                        / (bridge.modal_mass * bridge.omegas(res.n_modes) ** 2))
+    for kind, effect in (("moment", moment), ("shear", shear)):
+        full = (load_effects._static_part(res, kind, points, forces, positions)
+                + residual @ bridge.modal_effect(kind, points, res.n_modes).T)
+        assert relative_error(effect, full) < 1e-13, kind
+    full = (np.einsum("tj,tjk->tk", forces, bridge.static_reactions(positions))
+            + residual @ bridge.modal_reactions(res.n_modes).T)
+    assert relative_error(reactions, full) < 1e-13
