@@ -127,6 +127,16 @@ class WheelKinematics:
         return OnSpanRows(index=index.reshape(head + (width,)), count=count.reshape(head),
                           shapes=tuple(shapes))
 
+    def modal_sum(self, forces) -> np.ndarray:
+        """Σ_j F_j ψ_j: wheel forces (…, nt, n_wheels) on each mode at every step, (…, nt, N).
+
+        Only the wheels on the span enter, in the compact rows of :meth:`on_span_rows` (the
+        unused room of a row has ψ = 0): no steps × wheels × modes array is formed.
+        """
+        rows = self.on_span_rows()
+        forces = np.broadcast_to(forces, rows.count.shape + self._offsets.shape)
+        return np.einsum("...r,...rn->...n", np.take_along_axis(forces, rows.index, -1), rows.shapes[0])
+
     def _on_span_pairs(self, wheels: np.ndarray):
         """(step, rank, selected, position) of every (step, wheel) with the wheel on the span.
 
@@ -283,11 +293,7 @@ class System:
     @functools.cached_property
     def modal_loads(self) -> np.ndarray:
         """Σ_j P_j(t) ψ_j(t): the wheel loads on each mode at every step, shape (…, nt, N), N."""
-        rows = self.kinematics.on_span_rows()
-        loads = self.vehicle.wheel_loads(self.t)
-        # the loads of the wheels on the span, step by step (the unused room of a row has ψ = 0)
-        on_span = np.take_along_axis(np.broadcast_to(loads, rows.count.shape + loads.shape[-1:]), rows.index, -1)
-        return np.einsum("...r,...rn->...n", on_span, rows.shapes[0])
+        return self.kinematics.modal_sum(self.vehicle.wheel_loads(self.t))
 
     @functools.cached_property
     def vehicle_loads(self) -> np.ndarray:

@@ -166,7 +166,7 @@ class IrregularSystem(System):
     def modal_loads(self) -> np.ndarray:
         smooth = super().modal_loads
         _, on_wheels = self._profile_forces
-        return smooth - np.einsum("tj,tjn->tn", on_wheels, self.kinematics.psi)
+        return smooth - self.kinematics.modal_sum(on_wheels)
 
     @functools.cached_property
     def vehicle_loads(self) -> np.ndarray:

@@ -57,10 +57,10 @@ def _static_part(res, kind: str, x: np.ndarray, forces: np.ndarray, positions: n
                         -left.sum(axis=1), -(left * (x - at_wheels)).sum(axis=1))
 
 
-def _modal_residual(res, forces: np.ndarray, shapes: np.ndarray) -> np.ndarray:
+def _modal_residual(res) -> np.ndarray:
     """q_n - f_n / (μ ω_n²) for every step: the dynamic part of each retained mode, (nt, N)."""
     beam, N = res.beam, res.n_modes
-    modal_loads = np.einsum("tr,trn->tn", forces, shapes)
+    modal_loads = res.kinematics.modal_sum(res.contact_forces)  # the wheels on the bridge only
     return res.q - modal_loads / (beam.modal_mass * beam.omegas(N) ** 2)
 
 
@@ -71,17 +71,17 @@ def wheel_forces(res) -> tuple[np.ndarray, np.ndarray]:
     return np.where(on, res.contact_forces, 0.0), np.where(on, kin.position, 0.0)
 
 
-def _on_span(res) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """The contact forces (N), positions (m) and mode shapes of the wheels on the bridge, in the
-    compact rows the solver steps with (:meth:`tblib.assembly.WheelKinematics.on_span_rows`):
-    (nt, r), (nt, r) and (nt, r, N), r the most wheels ever on the bridge at once; a row's
-    padding has force 0, position 0 and zero shapes. A long train has a few wheels on the
-    bridge at a time: the sums below run over those, not over every wheel at every step."""
+def _on_span(res) -> tuple[np.ndarray, np.ndarray]:
+    """The contact forces (N) and positions (m) of the wheels on the bridge, in the compact rows
+    the solver steps with (:meth:`tblib.assembly.WheelKinematics.on_span_rows`): (nt, r) each, r
+    the most wheels ever on the bridge at once; a row's padding has force 0 and position 0. A
+    long train has a few wheels on the bridge at a time: the static sums run over those, not
+    over every wheel at every step."""
     rows = res.kinematics.on_span_rows()
     filled = np.arange(rows.index.shape[-1]) < rows.count[..., None]
     forces = np.where(filled, np.take_along_axis(res.contact_forces, rows.index, axis=-1), 0.0)
     positions = np.where(filled, np.take_along_axis(res.kinematics.position, rows.index, axis=-1), 0.0)
-    return forces, positions, rows.shapes[0]
+    return forces, positions
 
 
 def load_effect(res, kind: str, x) -> np.ndarray:
@@ -91,10 +91,10 @@ def load_effect(res, kind: str, x) -> np.ndarray:
     """
     check_effect(kind)
     x = res.beam.check_position(x)
-    forces, positions, shapes = _on_span(res)
+    forces, positions = _on_span(res)
     static = _static_part(res, kind, x, forces, positions)
     modal = res.beam.modal_effect(kind, x, res.n_modes)            # (*x, N)
-    return static + np.einsum("tn,...n->t...", _modal_residual(res, forces, shapes), modal)
+    return static + np.einsum("tn,...n->t...", _modal_residual(res), modal)
 
 
 def modal_sum(res, kind: str, x) -> np.ndarray:
@@ -106,6 +106,6 @@ def modal_sum(res, kind: str, x) -> np.ndarray:
 
 def reactions(res) -> np.ndarray:
     """Upward reaction of every support over the run, (nt, n_supports), N, mode-acceleration."""
-    forces, positions, shapes = _on_span(res)
+    forces, positions = _on_span(res)
     static = np.einsum("tj,tjk->tk", forces, res.beam.static_reactions(positions))
-    return static + _modal_residual(res, forces, shapes) @ res.beam.modal_reactions(res.n_modes).T
+    return static + _modal_residual(res) @ res.beam.modal_reactions(res.n_modes).T
