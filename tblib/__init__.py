@@ -10,13 +10,13 @@ True
 
 from . import (analytic, bridge_studies, eurocode, irregularity, load_effects, models, montecarlo, studies,
                track, trains)
-from ._checks import ParameterTypeError, TruncationWarning
+from ._checks import DiscretisationWarning, NonFiniteResultError, ParameterTypeError, TruncationWarning
 from .beam import Beam
 from .bridge import Bridge, BridgeModel, Segment, Support
 from .carriage import GRAVITY, Carriage
 from .results import Result
 from .simulation import simulate
-from .vehicle import Body, Spring, Vehicle, Wheel
+from .vehicle import Body, Spring, UnknownNameError, Vehicle, Wheel
 
 __version__ = "0.1.0"
 
@@ -32,7 +32,8 @@ def __getattr__(name):
         return importlib.import_module(f"{__name__}.{name}")
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
 
-__all__ = ["Beam", "Body", "Bridge", "BridgeModel", "Carriage", "GRAVITY", "ParameterTypeError", "Result",
-           "Segment", "Spring", "Support", "TruncationWarning", "Vehicle", "Wheel", "analytic", "apps",
+__all__ = ["Beam", "Body", "Bridge", "BridgeModel", "Carriage", "DiscretisationWarning", "GRAVITY",
+           "NonFiniteResultError", "ParameterTypeError", "Result",
+           "Segment", "Spring", "Support", "TruncationWarning", "UnknownNameError", "Vehicle", "Wheel", "analytic", "apps",
            "bridge_studies", "eurocode", "exercises", "irregularity", "load_effects", "models", "montecarlo",
            "plots", "simulate", "studies", "track", "trains", "__version__"]

@@ -29,6 +29,25 @@ class TruncationWarning(UserWarning):
     """
 
 
+class DiscretisationWarning(TruncationWarning):
+    """The time step or the mesh is too coarse for what a run has to resolve.
+
+    Issued, with the rule that was broken, when the time step takes too few steps for a period
+    of the first mode or for a wavelength of the rail profile (Newmark's average-acceleration
+    rule lengthens a period T by about (π Δt / T)² / 3), and when a bridge's mesh is too coarse
+    for the highest mode a run keeps. A sibling of :class:`TruncationWarning`: a filter on
+    that one silences both.
+    """
+
+
+class NonFiniteResultError(FloatingPointError, ValueError):
+    """A computation produced NaN or infinity: refused, never returned.
+
+    Both a ``FloatingPointError`` and a ``ValueError`` (so that ``except ValueError`` catches
+    every refusal of tblib). The message names the inputs that are out of range.
+    """
+
+
 def instance(name: str, value, kind: type, description: str):
     """Return ``value`` if it is a ``kind``, else raise :class:`ParameterTypeError`."""
     if not isinstance(value, kind):
@@ -133,14 +152,26 @@ def finite_array(name: str, values) -> np.ndarray:
     """A float array with no NaN or infinity."""
     if values is None:  # numpy would make it a NaN
         raise ParameterTypeError(f"{name} must be a number or an array of numbers, got None")
+    # numpy reads "30" as 30.0 and drops the imaginary part of a complex number: both hide a bug
+    raw = np.asarray(values) if not isinstance(values, (str, bytes)) else None
+    if raw is None or raw.dtype.kind in "USOcbV" and not _all_real(raw):
+        raise ParameterTypeError(f"{name} must be a number or an array of numbers (real: not strings, bools or "
+                                 f"complex numbers), got {type(values).__name__} {values!r}")
     try:
         array = np.asarray(values, dtype=float)
-    except (TypeError, ValueError):
+    except (TypeError, ValueError, OverflowError):
         raise ParameterTypeError(f"{name} must be a number or an array of numbers, got "
                                  f"{type(values).__name__} {values!r}") from None
     if not np.all(np.isfinite(array)):
         raise ValueError(f"{name} must contain only finite numbers")
     return array
+
+
+def _all_real(array: np.ndarray) -> bool:
+    """True for an object array that holds only real numbers (not bools, strings or complex)."""
+    if array.dtype.kind != "O":
+        return False
+    return all(isinstance(v, numbers.Real) and not isinstance(v, bool) for v in array.ravel())
 
 
 def positive_array(name: str, values) -> np.ndarray:

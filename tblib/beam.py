@@ -82,7 +82,7 @@ class Beam:
         mass = _checks.positive("mass", mass)
         E = _checks.positive("E", E)
         with np.errstate(over="ignore", under="ignore"):
-            EI = np.float64(mass) * (2.0 * np.pi * f1) ** 2 * (np.float64(span) / np.pi) ** 4
+            EI = np.float64(mass) * (2.0 * np.pi * np.float64(f1)) ** 2 * (np.float64(span) / np.pi) ** 4
         if not (np.isfinite(EI / E) and EI > 0.0):
             raise ValueError(f"span = {span:g} m, f1 = {f1:g} Hz, mass = {mass:g} kg/m need EI = {EI:g} N m^2 "
                              f"(I = {EI / E:g} m^4 for E = {E:g} Pa): not a finite positive number")
@@ -143,7 +143,7 @@ class Beam:
         k = self.wavenumbers(n_modes)
         if isinstance(derivative, bool) or derivative not in (0, 1, 2):
             raise ValueError(f"derivative must be 0, 1 or 2, got {derivative!r}")
-        sines, cosines = _harmonics(np.asarray(x, dtype=float) * (np.pi / self.span), len(k),
+        sines, cosines = _harmonics(_checks.finite_array("x", x) * (np.pi / self.span), len(k),
                                     cosines=derivative == 1)
         if derivative == 0:
             return sines
@@ -182,6 +182,11 @@ class Beam:
         """The two supports, 0 and L, m."""
         return np.array([0.0, self.span])
 
+    @property
+    def stiffness_damping(self) -> float:
+        """0.0: the beam's damping is modal (the same ζ in every mode), none of it stiffness-proportional."""
+        return 0.0
+
     def modal_damping(self, n_modes: int) -> np.ndarray:
         """ζ of each of the first ``n_modes`` modes: :attr:`damping` for every one."""
         return np.full(_checks.positive_int("n_modes", n_modes), self.damping)
@@ -191,7 +196,7 @@ class Beam:
 
         With ``couples`` also the support couples, zero for pins, as a second array.
         """
-        a = np.asarray(load_position, dtype=float)[..., None]
+        a = self.check_position(load_position, "load_position")[..., None]
         reactions = np.concatenate([1.0 - a / self.span, a / self.span], axis=-1)
         return (reactions, np.zeros_like(reactions)) if couples else reactions
 
@@ -203,7 +208,7 @@ class Beam:
         load point the value just to its right). Closed forms of the simply supported beam.
         """
         check_effect(kind)
-        a, x = np.broadcast_arrays(np.asarray(load_position, dtype=float), np.asarray(x, dtype=float))
+        a, x = np.broadcast_arrays(self.check_position(load_position, "load_position"), self.check_position(x))
         L, EI = self.span, self.EI
         b = L - a
         if kind == "deflection":

@@ -61,7 +61,8 @@ class BridgeModel(Protocol):
     ``modal_damping(n)`` (ζ_n of each mode), ``mode_shapes(x, n, derivative)`` (φ_n, φ_n',
     φ_n''), ``total_mass`` (kg). Load effects: ``static_deflection(force, load_position, x)``,
     ``static_effect(kind, load_position, x)``, ``static_reactions(load_position, couples)``,
-    ``modal_effect(kind, x, n)``, ``modal_reactions(n)`` (see :mod:`tblib.load_effects`).
+    ``modal_effect(kind, x, n)``, ``modal_reactions(n)`` (see :mod:`tblib.load_effects`) and
+    ``stiffness_damping`` (β of a Rayleigh C = α M + β K, s; 0 for modal damping).
     """
 
     length: float
@@ -71,6 +72,7 @@ class BridgeModel(Protocol):
     total_mass: float
     midspan_position: float
     support_positions: np.ndarray
+    stiffness_damping: float
 
     def check_position(self, x, name: str = "x") -> np.ndarray: ...
     def omegas(self, n_modes: int) -> np.ndarray: ...
@@ -176,6 +178,31 @@ class Support:
         return cls(x, stiffness=math.inf, rotational_stiffness=math.inf)
 
 
+#: Most elements a bridge may have. The eigen-analysis is dense in the free DOFs (about twice
+#: the elements): 1000 elements take about 2 s and 100 MB; 100 elements already give the first
+#: frequency of a uniform span to 2e-8 and the tenth to 3e-6.
+MAX_ELEMENTS = 1000
+
+#: Mesh keys (segment ends, supports) closer than this fraction of the target element length
+#: are one node: a piece that short is rigid against the elements beside it (its stiffness
+#: grows as 1 / h³), and an element of it would make K lose every digit of its neighbours.
+MERGE_FRACTION = 1e-4
+
+#: A Cholesky pivot of K smaller than this fraction of its diagonal entry means that the bridge,
+#: or a part of it, is almost free to move as a rigid body (a near-mechanism): a support spring
+#: far softer than the bridge, or a segment far stiffer than the one it hangs on. The lowest
+#: frequency then loses digits as the pivot falls. Measured on a 36 m span of 612 t pinned at
+#: one end (100 elements): a spring of 100 N/m at the other (pivot 1.4e-7) gives its rocking
+#: frequency to 1.5e-4, 10 N/m (1.4e-8) to 1.5e-3, 1 N/m (1.3e-9) is refused; a half span 1e6
+#: times stiffer than the other (pivot 6e-8) gives f1 to about 2e-5, 1e7 times (6e-9) is refused.
+MECHANISM_PIVOT = 1e-8
+
+#: Largest relative residual of a mode that is returned (:func:`_mode_residuals`: about 1e-15
+#: for an accurate mode): a mode less accurate than this is left out (``max_modes`` counts the
+#: accurate ones).
+MODE_RESIDUAL = 1e-6
+
+
 @dataclasses.dataclass(frozen=True)
 class _Mesh:
     """Nodes, elements and the global FE matrices of a bridge (internal)."""
@@ -189,6 +216,37 @@ class _Mesh:
     M: np.ndarray              # consistent mass
     free: np.ndarray           # (n_dof,) bool: not rigidly restrained
     support_nodes: np.ndarray  # (n_supports,) node index of each support
+
+
+def _mesh_keys(bounds: np.ndarray, supports: np.ndarray, tolerance: float) -> np.ndarray:
+    """The nodes every mesh must have: segment ends and supports, none closer than ``tolerance``.
+
+    A key within ``tolerance`` of the one kept before it is dropped, unless it is a support
+    (supports are at least ``tolerance`` apart) or the end of the bridge: then it takes the
+    place of the key before it. Both ends stay where they are.
+    """
+    keys = np.union1d(bounds, supports)
+    is_support = np.isin(keys, supports)
+    kept, kept_support = [keys[0]], [bool(is_support[0])]
+    for key, support in zip(keys[1:], is_support[1:]):
+        if key - kept[-1] > tolerance:
+            kept.append(key)
+            kept_support.append(bool(support))
+        elif (support or key == keys[-1]) and not kept_support[-1] and len(kept) > 1:
+            kept[-1], kept_support[-1] = key, bool(support)
+    kept[-1] = keys[-1]
+    return np.array(kept)
+
+
+def _mode_residuals(K: np.ndarray, M: np.ndarray, shapes: np.ndarray, lam: np.ndarray) -> np.ndarray:
+    """‖K φ - λ M φ‖ / ‖|K| |φ| + λ |M| |φ|‖ of each column φ of ``shapes`` with its λ.
+
+    The residual against the size of the terms that cancel in it (a componentwise backward
+    error): a stiff spring's force k u is large and cancels against the beam's, so rounding
+    leaves ε k u there even in an exact mode; this measure is a few ε for any accurate mode.
+    """
+    size = np.abs(K) @ np.abs(shapes) + (np.abs(M) @ np.abs(shapes)) * lam
+    return np.linalg.norm(K @ shapes - (M @ shapes) * lam, axis=0) / np.linalg.norm(size, axis=0)
 
 
 def _element_matrices(h: float, EI: float, m: float) -> tuple[np.ndarray, np.ndarray]:
@@ -273,7 +331,8 @@ class Bridge:
         if not supports or not all(isinstance(s, Support) for s in supports):
             raise _checks.ParameterTypeError("supports must be a non-empty list of tblib.Support")
         length = float(sum(s.length for s in segments))
-        tolerance = 1e-9 * length
+        elements = self.elements if isinstance(self.elements, int) and self.elements > 0 else 1
+        tolerance = MERGE_FRACTION * length / elements
         supports = tuple(sorted(supports, key=lambda s: s.x))
         for s in supports:
             if s.x < -tolerance or s.x > length + tolerance:
@@ -281,7 +340,8 @@ class Bridge:
         xs = np.array([s.x for s in supports])
         if np.any(np.diff(xs) <= tolerance):
             raise ValueError(f"supports must be at distinct positions, got two at x = "
-                             f"{xs[1:][np.diff(xs) <= tolerance][0]:g} m")
+                             f"{xs[1:][np.diff(xs) <= tolerance][0]:g} m (they must be at least {tolerance:.3g} m "
+                             f"apart: {MERGE_FRACTION:g} of an element)")
         vertical = sum(s.stiffness > 0.0 for s in supports)
         rotational = sum(s.rotational_stiffness > 0.0 for s in supports)
         if vertical < 2 and not (vertical == 1 and rotational >= 1):
@@ -295,7 +355,12 @@ class Bridge:
             if pair.shape != (2,) or not pair[0] < pair[1]:
                 raise ValueError(f"rayleigh must be two frequencies f_a < f_b in Hz, got {self.rayleigh!r}")
             object.__setattr__(self, "rayleigh", (float(pair[0]), float(pair[1])))
-        object.__setattr__(self, "elements", _checks.positive_int("elements", self.elements))
+        elements = _checks.positive_int("elements", self.elements)
+        if elements > MAX_ELEMENTS:
+            raise ValueError(f"elements must be at most {MAX_ELEMENTS} (the dense eigen-analysis of "
+                             f"{2 * MAX_ELEMENTS} DOFs takes about 2 s; 100 elements give f1 to 2e-8), got {elements}")
+        object.__setattr__(self, "elements", elements)
+        self._check_mechanism()
 
     # -- constructors ---------------------------------------------------------------------
     @classmethod
@@ -326,6 +391,9 @@ class Bridge:
     @classmethod
     def from_beam(cls, beam, **options) -> "Bridge":
         """The FE twin of a :class:`tblib.Beam` (same span, EI, mass and damping)."""
+        from .beam import Beam
+
+        _checks.instance("beam", beam, Beam, "a tblib.Beam (a Bridge is already a Bridge)")
         return cls.simply_supported(beam.span, beam.E, beam.I, beam.mass, beam.damping, **options)
 
     # -- geometry ---------------------------------------------------------------------------
@@ -381,10 +449,8 @@ class Bridge:
     @functools.cached_property
     def _mesh(self) -> _Mesh:
         bounds = np.concatenate([[0.0], np.cumsum([s.length for s in self.segments])])
-        keys = np.union1d(bounds, self.support_positions)
-        keep = np.concatenate([[True], np.diff(keys) > 1e-9 * self.length])
-        keys = keys[keep]
         target = self.length / self.elements
+        keys = _mesh_keys(bounds, self.support_positions, MERGE_FRACTION * target)
         nodes = [keys[:1]]
         for a, b in zip(keys[:-1], keys[1:]):
             nodes.append(np.linspace(a, b, max(1, int(round((b - a) / target))) + 1)[1:])
@@ -417,30 +483,134 @@ class Bridge:
 
     @property
     def max_modes(self) -> int:
-        """The most modes the mesh can give (its free DOFs)."""
-        return int(self._mesh.free.sum())
+        """The most modes the mesh gives accurately (at most its free DOFs; see :attr:`mode_residuals`)."""
+        return int(self._eigen[0].size)
+
+    @functools.cached_property
+    def _stiffness_factor(self) -> np.ndarray:
+        """Upper band Cholesky factor of K on the free DOFs (K is banded: a DOF couples to at most
+        three neighbours on each side), in LAPACK's band storage."""
+        import scipy.linalg
+
+        mesh = self._mesh
+        K = mesh.K[np.ix_(mesh.free, mesh.free)]
+        n, width = K.shape[0], 3
+        banded = np.zeros((width + 1, n))
+        for d in range(width + 1):
+            banded[width - d, d:] = np.diagonal(K, d)
+        try:
+            return scipy.linalg.cholesky_banded(banded)
+        except np.linalg.LinAlgError:
+            return None
+
+    def _check_mechanism(self) -> None:
+        """Refuse supports that leave the bridge (almost) free to move as a rigid body.
+
+        Elimination takes from each diagonal entry of K what the DOFs before it already carry;
+        what is left (the pivot) is the stiffness that holds that DOF once the others are free.
+        A pivot below :data:`MECHANISM_PIVOT` of its diagonal entry is a support that restrains
+        almost nothing: the statics and the lowest mode would be noise.
+        """
+        factor = self._stiffness_factor
+        mesh = self._mesh
+        diagonal = np.diagonal(mesh.K)[mesh.free]
+        pivots = None if factor is None else factor[-1] ** 2
+        if pivots is None or np.any(pivots < MECHANISM_PIVOT * diagonal):
+            springs = [f"x = {s.x:g} m" for s in self.supports
+                       if 0.0 < s.stiffness < math.inf or 0.0 < s.rotational_stiffness < math.inf]
+            which = f" (elastic supports at {', '.join(springs)})" if springs else ""
+            raise ValueError(f"the bridge is a near-mechanism{which}: it, or a part of it, is almost free to move as "
+                             f"a rigid body (a support spring far softer than the bridge, or a segment over 1e6 "
+                             f"times stiffer than its neighbour), so its statics and lowest mode would lose more "
+                             f"than 8 of 16 digits. Give the springs a stiffness closer to the bridge's own (its "
+                             f"elements are about {float(np.median(12 * mesh.EI / mesh.h**3)):.2g} N/m), add a "
+                             f"rigid support, or bring the segments' E I within 1e6 of each other")
 
     @functools.cached_property
     def _eigen(self) -> tuple[np.ndarray, np.ndarray]:
-        """ω² of every FE mode, and the modes on all DOFs (zeros where rigid), ∫ m φ² = μ."""
+        """ω² of every accurate FE mode, and the modes on all DOFs (zeros where rigid), ∫ m φ² = μ.
+
+        Solved in the inverse form M φ = (1/ω²) K φ through the Cholesky factor K = Uᵀ U: the
+        symmetric matrix U⁻ᵀ M U⁻¹ has the eigenvalues 1/ω², so the lowest modes are its largest
+        eigenvalues and come out accurate to rounding of the largest, whatever the spread of the
+        stiffnesses (stiff springs, very short or very stiff pieces, a fine mesh). ``eigh(K, M)``
+        would factor M and lose the lowest ω² against the largest entries of K. Every mode is
+        then checked by its residual (:data:`MODE_RESIDUAL`); the inaccurate ones (the highest
+        modes when K spans many decades, and the infinite ones of a massless DOF) are left out.
+        """
         import scipy.linalg
 
         mesh = self._mesh
         f = mesh.free
-        lam, vectors = scipy.linalg.eigh(mesh.K[np.ix_(f, f)], mesh.M[np.ix_(f, f)])
-        modes = np.zeros((len(f), len(lam)))
-        modes[f] = vectors * np.sqrt(self.modal_mass)  # eigh normalises to φᵀ M φ = 1
+        n = int(f.sum())
+        upper = np.zeros((n, n))
+        for d in range(4):
+            rows = np.arange(n - d)
+            upper[rows, rows + d] = self._stiffness_factor[3 - d, d:]
+        inverse = scipy.linalg.solve_triangular(upper, np.eye(n))
+        M, K = mesh.M[np.ix_(f, f)], mesh.K[np.ix_(f, f)]
+        compliance, vectors = scipy.linalg.eigh(inverse.T @ M @ inverse)
+        compliance, vectors = compliance[::-1], vectors[:, ::-1]
+        positive = compliance > 1e-14 * compliance[0]  # 1/ω² ~ 0: a massless DOF, no mode
+        shapes = inverse @ vectors[:, positive]            # φᵀ K φ = 1, φᵀ M φ = 1/ω²
+        lam = 1.0 / compliance[positive]
+        mass_norm = np.sqrt(np.einsum("in,in->n", shapes, M @ shapes))
+        shapes /= mass_norm
+        residual = _mode_residuals(K, M, shapes, lam)
+        accurate = int(np.argmax(residual > MODE_RESIDUAL)) if np.any(residual > MODE_RESIDUAL) else lam.size
+        if accurate == 0:
+            raise ValueError(f"the bridge's first mode cannot be computed accurately (residual {residual[0]:.2g}, "
+                             f"more than {MODE_RESIDUAL:g}): its stiffnesses or masses span too many decades")
+        modes = np.zeros((len(f), accurate))
+        modes[f] = shapes[:, :accurate] * np.sqrt(self.modal_mass)
         # a definite sign: the first clearly non-zero deflection from the left is positive
         u = modes[0::2]
         first = np.argmax(np.abs(u) > 1e-3 * np.abs(u).max(axis=0), axis=0)
         modes *= np.sign(u[first, np.arange(u.shape[1])])
-        return np.maximum(lam, 0.0), modes
+        return lam[:accurate], modes
+
+    @property
+    def mode_residuals(self) -> np.ndarray:
+        """The relative residual of every returned mode (see :data:`MODE_RESIDUAL`): the accuracy check."""
+        mesh = self._mesh
+        f = mesh.free
+        lam, modes = self._eigen
+        return _mode_residuals(mesh.K[np.ix_(f, f)], mesh.M[np.ix_(f, f)], modes[f], lam)
+
+    def converged_modes(self, tolerance: float = 1e-3) -> int:
+        """The fewest modes whose sum gives the static deflection of any point load anywhere to
+        ``tolerance`` of the largest: the default ``n_modes`` of :func:`tblib.simulate`.
+
+        The rule: with G(x, a) the exact static deflection at x under a unit load at a (the
+        FE statics) and G_N = Σ_{n≤N} φ_n(x) φ_n(a) / (μ ω_n²) its modal sum, N is the smallest
+        with max |G - G_N| ≤ ``tolerance`` · max |G| over every pair of mesh nodes. A run's
+        deflection is its modal sum, and its dynamic part converges faster than the static
+        one (the inertia of mode n falls as 1/ω_n⁴), so this converges the deflection of a run
+        to about ``tolerance`` (``tests/test_default_modes.py``); the load effects add every
+        mode of the mesh (:mod:`tblib.load_effects`). At least 3 modes, at most
+        :attr:`max_modes`. Measured: one span 8 modes, two equal spans 15, three spans 20.
+        """
+        tolerance = _checks.in_range("tolerance", tolerance, 1e-12, 1.0)
+        cache = self.__dict__.setdefault("_converged_modes", {})
+        if tolerance not in cache:
+            lam, modes = self._eigen
+            remainder = self._flexibility[0::2, 0::2].copy()
+            limit = tolerance * np.abs(remainder).max()
+            shapes = modes[0::2]
+            count = lam.size
+            for n in range(lam.size):
+                remainder -= np.outer(shapes[:, n], shapes[:, n] / (self.modal_mass * lam[n]))
+                if n + 1 >= 3 and np.abs(remainder).max() <= limit:
+                    count = n + 1
+                    break
+            cache[tolerance] = count
+        return cache[tolerance]
 
     def _check_modes(self, n_modes: int) -> int:
         n_modes = _checks.positive_int("n_modes", n_modes)
         if n_modes > self.max_modes:
             raise ValueError(f"n_modes must be at most {self.max_modes} for this mesh of {self.n_elements} "
-                             f"elements, got {n_modes}: increase elements=")
+                             f"elements (its accurate modes), got {n_modes}: increase elements=")
         return n_modes
 
     def omegas(self, n_modes: int) -> np.ndarray:
@@ -456,10 +626,23 @@ class Bridge:
         omega = self.omegas(n_modes)
         if self.rayleigh is None:
             return np.full(len(omega), self.damping)
-        wa, wb = 2.0 * np.pi * np.asarray(self.rayleigh)
-        alpha = 2.0 * self.damping * wa * wb / (wa + wb)
-        beta = 2.0 * self.damping / (wa + wb)
+        alpha, beta = self.rayleigh_coefficients
         return alpha / (2.0 * omega) + beta * omega / 2.0
+
+    @property
+    def rayleigh_coefficients(self) -> tuple[float, float]:
+        """(α, β) of C = α M + β K (1/s, s): ζ = ``damping`` at both ``rayleigh`` frequencies;
+        (0, 0) without Rayleigh damping."""
+        if self.rayleigh is None:
+            return 0.0, 0.0
+        wa, wb = 2.0 * np.pi * np.asarray(self.rayleigh)
+        return float(2.0 * self.damping * wa * wb / (wa + wb)), float(2.0 * self.damping / (wa + wb))
+
+    @property
+    def stiffness_damping(self) -> float:
+        """β of C = α M + β K, s: the internal (stiffness-proportional) damping, which the load
+        effects carry to the supports (:mod:`tblib.load_effects`). 0 without Rayleigh damping."""
+        return self.rayleigh_coefficients[1]
 
     def _locate(self, x: np.ndarray):
         """Element index, local ξ ∈ [0, 1], element length of every point (clipped to the bridge)."""
@@ -498,9 +681,10 @@ class Bridge:
         -------
         ndarray, shape ``np.shape(x) + (n_modes,)``
         """
-        if derivative not in (0, 1, 2):
+        if isinstance(derivative, bool) or derivative not in (0, 1, 2):
             raise ValueError(f"derivative must be 0, 1 or 2, got {derivative!r}")
-        return self._interpolate(self._cubic_table(self._check_modes(n_modes)), x, derivative)
+        return self._interpolate(self._cubic_table(self._check_modes(n_modes)), _checks.finite_array("x", x),
+                                 derivative)
 
     def _cubic_table(self, n_modes: int) -> np.ndarray:
         """(n_elements, 4, n_modes): the cubic coefficients of the first ``n_modes`` modes, cached."""
@@ -512,22 +696,14 @@ class Bridge:
     # -- statics ----------------------------------------------------------------------------
     @functools.cached_property
     def _flexibility(self) -> np.ndarray:
-        """K⁻¹ on the free DOFs, embedded in the full DOF set (zeros where rigidly restrained).
-
-        K is banded (a DOF couples to at most three neighbours on each side): banded Cholesky.
-        """
+        """K⁻¹ on the free DOFs, embedded in the full DOF set (zeros where rigidly restrained),
+        from the band Cholesky factor of K."""
         import scipy.linalg
 
         mesh = self._mesh
         f = mesh.free
-        K = mesh.K[np.ix_(f, f)]
-        n, width = K.shape[0], 3
-        banded = np.zeros((width + 1, n))
-        for d in range(width + 1):
-            banded[width - d, d:] = np.diagonal(K, d)
         flexibility = np.zeros_like(mesh.K)
-        flexibility[np.ix_(f, f)] = scipy.linalg.cho_solve_banded((scipy.linalg.cholesky_banded(banded), False),
-                                                                  np.eye(n))
+        flexibility[np.ix_(f, f)] = scipy.linalg.cho_solve_banded((self._stiffness_factor, False), np.eye(int(f.sum())))
         return flexibility
 
     def _support_actions(self, displacement: np.ndarray, load: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
@@ -566,7 +742,7 @@ class Bridge:
         ``couples`` also the couple (N·m, θ-conjugate: clockwise positive) each support puts on
         the beam (zero unless it restrains the rotation), as a second array.
         """
-        both = self._interpolate(self._reaction_lines, load_position)
+        both = self._interpolate(self._reaction_lines, self.check_position(load_position, "load_position"))
         n = len(self.supports)
         return (both[..., :n], both[..., n:]) if couples else both[..., :n]
 
@@ -579,8 +755,8 @@ class Bridge:
         ``load_position`` and ``x`` broadcast.
         """
         check_effect(kind)
-        load_position = np.asarray(load_position, dtype=float)
-        a, x = np.broadcast_arrays(load_position, np.asarray(x, dtype=float))
+        load_position = self.check_position(load_position, "load_position")
+        a, x = np.broadcast_arrays(load_position, self.check_position(x))
         if kind in ("deflection", "rotation"):
             d = 0 if kind == "deflection" else 1
             ea, xia, ha = self._locate(a)

@@ -21,13 +21,14 @@ from collections.abc import Callable
 
 import numpy as np
 
-from . import analytic, models, solver
+from . import _checks, analytic, models, solver
 from .assembly import assemble
 from .beam import Beam
 from .bridge import Bridge, Support
 from .carriage import Carriage
 from .trains import HSLM_A
 from .simulation import simulate
+from .vehicle import UnknownNameError
 
 #: The speed of the thesis, 100 km/h (erratum E17), m/s.
 THESIS_SPEED = 27.78
@@ -224,9 +225,11 @@ def check(exercise: str, value) -> CheckResult:
     Parameters
     ----------
     exercise : str
-        "NN.k", notebook NN, exercise k; ``EXERCISES`` lists those with a numerical answer.
+        "NN.k", notebook NN, exercise k, e.g. ``"08.3"``; ``EXERCISES`` lists those with a
+        numerical answer.
     value : float
-        The answer, in the unit of ``EXERCISES[exercise].unit``.
+        The answer, a finite real number (an int, a float, a numpy scalar or a 0-d array; not
+        a bool or a string), in the unit of ``EXERCISES[exercise].unit``.
 
     Returns
     -------
@@ -234,13 +237,20 @@ def check(exercise: str, value) -> CheckResult:
         "right" within the exercise's ``right`` relative tolerance, "close" within ``close``,
         else "wrong", with the reference (computed now by tblib) and the likely slip.
     """
+    known = ", ".join(EXERCISES)
+    if not isinstance(exercise, str):
+        raise _checks.ParameterTypeError(f'exercise must be a string "NN.k" (notebook NN, exercise k) such as '
+                                         f'"08.3", one of {known}; got {type(exercise).__name__} {exercise!r}')
     if exercise not in EXERCISES:
-        raise ValueError(f"exercise must be one of {', '.join(EXERCISES)}; got {exercise!r}")
-    try:
-        value = float(value)
-    except (TypeError, ValueError):
-        raise TypeError(f"value must be a number; got {value!r}") from None
+        raise UnknownNameError(f"exercise must be one of {known}; got {exercise!r}")
     spec = EXERCISES[exercise]
+    if isinstance(value, np.ndarray) and value.ndim == 0 and value.dtype.kind in "iuf":
+        value = value.item()  # a 0-d array, as numpy computations sometimes return
+    try:
+        value = _checks.finite("value", value)
+    except _checks.ParameterTypeError:  # worded for a student: "78.6" or True looks like a number
+        raise _checks.ParameterTypeError(f"value must be a number (the answer to {exercise}, in {spec.unit}); a "
+                                         f"{type(value).__name__} is not one, got {value!r}") from None
     reference = float(spec.reference())
     error = abs(value / reference - 1.0)
     verdict = _verdict(error, spec.right, spec.close)

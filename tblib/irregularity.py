@@ -40,6 +40,7 @@ from __future__ import annotations
 
 import dataclasses
 import functools
+import warnings
 
 import numpy as np
 
@@ -55,6 +56,12 @@ from .vehicle import Body, Spring, Vehicle, Wheel
 SETTLED = 0.02
 #: Longest settling time of the default lead-in, s (an undamped vehicle never settles).
 MAX_SETTLING_TIME = 10.0
+#: Time steps per shortest wavelength of the profile: fewer than STEPS_PER_WAVELENGTH warns
+#: (a period error above 3 %), fewer than MIN_STEPS_PER_WAVELENGTH is refused (aliasing); see
+#: :func:`check_profile_resolution`.
+STEPS_PER_WAVELENGTH, MIN_STEPS_PER_WAVELENGTH = 10, 2
+#: What an irregularity must be.
+_PROFILE = "a tblib.track.Profile (e.g. tblib.track.random_profile(\"FRA4\", length=600.0))"
 
 
 def rolling_vehicle(vehicle: Vehicle) -> Vehicle:
@@ -199,8 +206,7 @@ def check_irregularity(irregularity, lead_in, vehicle: Vehicle, beam, speed: flo
                        ) -> tuple[Profile | None, float]:
     """The checked profile and lead-in (m) of a run; refuses a profile that does not cover the path."""
     if irregularity is not None:
-        _checks.instance("irregularity", irregularity, Profile,
-                         "a tblib.track.Profile (e.g. tblib.track.random_profile(\"FRA4\", length=600.0))")
+        _checks.instance("irregularity", irregularity, Profile, _PROFILE)
     if lead_in is None:
         lead_in = 0.0 if irregularity is None else default_lead_in(vehicle, speed)
     lead_in = _checks.non_negative("lead_in", lead_in)
@@ -214,6 +220,69 @@ def check_irregularity(irregularity, lead_in, vehicle: Vehicle, beam, speed: flo
                              f"{high:g} m ({high - low:g} m: lead-in {lead_in:g} m + span and run "
                              f"{high:g} m + vehicle length {vehicle.length:g} m); it has {have}")
     return irregularity, lead_in
+
+
+def check_profile_resolution(profile, speed: float, dt: float) -> None:
+    r"""Refuse a time step that aliases the profile, warn when it resolves it poorly.
+
+    A wheel at speed v passes the profile's shortest wavelength λ_min
+    (:attr:`tblib.track.Profile.shortest_wavelength`) in T = λ_min / v seconds: the profile
+    excites the vehicle at periods down to T, which the time step dt must resolve. Newmark's
+    average-acceleration rule lengthens a period T by about (π dt / T)² / 3, so
+
+    * at least :data:`STEPS_PER_WAVELENGTH` = 10 steps per shortest wavelength, dt <= λ_min / (10 v),
+      keep that error below 3 % (fewer warn, :class:`tblib.DiscretisationWarning`);
+    * with fewer than :data:`MIN_STEPS_PER_WAVELENGTH` = 2 steps, dt > λ_min / (2 v), the
+      sampled wave aliases to a longer, wrong one (ValueError): at 27.78 m/s and dt = 1 ms a
+      harmonic of λ = 13.9 mm gives the TBDIM on the Skidträsk Bridge a 12 m mid-span
+      deflection; the right answer (dt = 10 µs) is 5.5 mm.
+
+    Parameters
+    ----------
+    profile : tblib.track.Profile or None
+        The run's rail profile; None (smooth track) passes.
+    speed : float
+        v, m/s (> 0).
+    dt : float
+        The time step, s (> 0).
+
+    Raises
+    ------
+    ValueError
+        dt > λ_min / (2 v), naming dt and the largest allowed dt.
+
+    Warns
+    -----
+    tblib.DiscretisationWarning
+        dt > λ_min / (10 v), stating the rule.
+
+    Examples
+    --------
+    >>> from tblib import track
+    >>> check_profile_resolution(track.harmonic(1e-3, 12.0), speed=27.78, dt=1e-3)  # 432 steps: fine
+    """
+    if profile is None:
+        return
+    _checks.instance("profile", profile, Profile, _PROFILE)
+    speed, dt = _checks.positive("speed", speed), _checks.positive("dt", dt)
+    shortest = profile.shortest_wavelength
+    steps = shortest / (speed * dt)
+    passing = (f"the wheel passes the profile's shortest wavelength, {shortest:g} m, in {shortest / speed:.3g} s "
+               f"at {speed:g} m/s, {steps:.3g} steps")
+    rule = (f"at least {STEPS_PER_WAVELENGTH} steps per shortest wavelength: dt <= λ_min / "
+            f"({STEPS_PER_WAVELENGTH} v) = {shortest / (STEPS_PER_WAVELENGTH * speed):.3g} s")
+    # a dt computed as λ_min / (10 v) may round to just above it
+    if steps < MIN_STEPS_PER_WAVELENGTH * (1.0 - 1e-9):
+        raise ValueError(f"dt = {dt:g} s aliases the profile: {passing}, fewer than {MIN_STEPS_PER_WAVELENGTH}. "
+                         f"The largest allowed dt is λ_min / ({MIN_STEPS_PER_WAVELENGTH} v) = "
+                         f"{shortest / (MIN_STEPS_PER_WAVELENGTH * speed):.3g} s ({rule}), or use a profile whose "
+                         f"shortest wavelength is at least {MIN_STEPS_PER_WAVELENGTH} v dt = "
+                         f"{MIN_STEPS_PER_WAVELENGTH * speed * dt:.3g} m")
+    if steps < STEPS_PER_WAVELENGTH * (1.0 - 1e-9):
+        # stacklevel 3: the caller of tblib.simulate, which calls this
+        warnings.warn(f"dt = {dt:g} s resolves the profile poorly: {passing}; the rule is {rule} (Newmark's "
+                      f"period error is then below 3 %)",
+                      _checks.DiscretisationWarning, stacklevel=3)
 
 
 def path_length(vehicle: Vehicle, beam, speed: float, lead_in: float | None = None,

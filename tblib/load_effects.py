@@ -26,6 +26,27 @@ A support reaction is treated the same way, with the exact reaction influence li
 mode's reactions; the reactions then balance the wheel forces minus the inertia (and modal
 damping) forces of the deck to rounding, at every step.
 
+**Rayleigh damping.** With C = α M + β K (``Bridge(..., rayleigh=...)``) the modal damping force
+2 ζ_n ω_n q̇_n = (α + β ω_n²) q̇_n has two parts of different nature: α M u̇ acts on the deck
+like its inertia (an external, distributed force), but β K u̇ is internal, a viscous stress
+that travels through the beam to the supports like the elastic one (K times a rigid motion is
+zero: it adds no net force). The sum above puts all of it with the inertia; the β K part is
+therefore given back to the forces, moments and reactions as β Σ_n r_n(x) q̇_n, with r_n the
+mode's own elastic effect (ω_n² m φ_n in equilibrium with its reactions). The reactions then
+sum to Σ F - ∫ m ü dx - α ∫ m u̇ dx at every step (``tests/test_load_effects.py``).
+
+**The modes beyond the run's on a Bridge.** A run couples ``n_modes`` modes with the vehicle;
+the mesh has more (``bridge.max_modes``). Their dynamic residual is not zero where a wheel
+enters, leaves or jumps: when the default rule chose the modes (``n_modes`` not given,
+``result.load_effect_modes`` is then ``bridge.max_modes``) the load effects of a Bridge add it, each higher mode integrated by
+the same Newmark rule under the modal loads of the run's contact forces (one way: they do not
+act back on the vehicle, which the deflection under the wheels, converged by the coupled modes,
+decides). The load effects are then those of the full FE model to the accuracy of the contact
+forces: 1e-3 and better with the default modes, where the mode-acceleration sum alone
+misses 2 % of a reaction at a wheel's entry (``tests/test_default_modes.py``). A ``Beam`` has
+infinitely many modes in closed form: its sums stop at ``n_modes``, as do those of a run
+whose ``n_modes`` was given (to show the truncation, or to compare with a peer's modal code).
+
 Sign conventions: deflection and loads positive downward; rotation ∂u/∂x (rad); bending moment
 sagging positive (N·m); shear V = ∂M/∂x (N), at a wheel or support the value just to the right;
 reactions positive upward (N).
@@ -35,7 +56,11 @@ from __future__ import annotations
 
 import numpy as np
 
+from ._jit import compiled
 from .bridge import _equilibrium, _left_of, check_effect
+
+#: Steps whose higher-mode loads are formed at once (steps × wheels × modes numbers each).
+_CHUNK_STEPS = 2048
 
 
 def _static_part(res, kind: str, x: np.ndarray, forces: np.ndarray, positions: np.ndarray) -> np.ndarray:
@@ -62,6 +87,77 @@ def _modal_residual(res) -> np.ndarray:
     beam, N = res.beam, res.n_modes
     modal_loads = res.kinematics.modal_sum(res.contact_forces)  # the wheels on the bridge only
     return res.q - modal_loads / (beam.modal_mass * beam.omegas(N) ** 2)
+
+
+def modes_used(res) -> int:
+    """How many modes the load effects of ``res`` sum: its ``load_effect_modes`` (every accurate
+    FE mode of a Bridge whose modes the default rule chose), else the run's ``n_modes``."""
+    return res.n_modes if res.load_effect_modes is None else max(res.n_modes, res.load_effect_modes)
+
+
+def _dynamic_parts(res) -> tuple[np.ndarray, np.ndarray]:
+    """The dynamic residual of every mode the load effects sum, and its velocity, (nt, n) each.
+
+    The run's own modes first, then (a Bridge) the higher modes integrated one way: cached on
+    the result, computed at the first load effect asked for.
+    """
+    cache = res.__dict__
+    if "_dynamic_parts" not in cache:
+        beam, N, total = res.beam, res.n_modes, modes_used(res)
+        residual, velocity = _modal_residual(res), res.q_dot
+        if total > N:
+            high_residual, high_velocity = _higher_modes(res, N, total)
+            residual = np.concatenate([residual, high_residual], axis=1)
+            velocity = np.concatenate([velocity, high_velocity], axis=1)
+        cache["_dynamic_parts"] = (residual, velocity)
+    return cache["_dynamic_parts"]
+
+
+def _higher_modes(res, first: int, total: int) -> tuple[np.ndarray, np.ndarray]:
+    """Residual q_n - f_n / (μ ω_n²) and q̇_n of modes first+1 … total under the run's contact forces.
+
+    Each mode is uncoupled (a Bridge's modes are orthogonal, and its modal damping diagonal)
+    and starts from rest, integrated by the run's Newmark rule from its equilibrium at the
+    first step, as the solver starts the coupled modes.
+    """
+    beam = res.beam
+    forces, positions = _on_span(res)
+    nt = forces.shape[0]
+    loads = np.zeros((nt, total - first))
+    for start in range(0, nt, _CHUNK_STEPS):
+        rows = slice(start, start + _CHUNK_STEPS)
+        shapes = beam.mode_shapes(positions[rows], total)[..., first:]
+        loads[rows] = np.einsum("tr,trn->tn", forces[rows], shapes)
+    omega = beam.omegas(total)[first:]
+    zeta = beam.modal_damping(total)[first:]
+    mass = beam.modal_mass
+    q, q_dot = _uncoupled_newmark(loads / mass, omega**2, 2.0 * zeta * omega, res.dt, res.beta, res.gamma)
+    return q - loads / (mass * omega**2), q_dot
+
+
+@compiled
+def _uncoupled_newmark(f, stiffness, damping, dt, beta, gamma):  # pragma: no cover - compiled
+    """Newmark steps of q̈ + c q̇ + k q = f for each column (a mode) from rest: q and q̇, (nt, n)."""
+    nt, n = f.shape
+    q, v = np.zeros((nt, n)), np.zeros((nt, n))
+    for m in range(n):
+        k, c = stiffness[m], damping[m]
+        inverse = 1.0 / (1.0 + gamma * dt * c + beta * dt * dt * k)
+        a = f[0, m]
+        x, u = 0.0, 0.0
+        for i in range(1, nt):
+            xt = x + dt * u + (0.5 - beta) * dt * dt * a
+            ut = u + (1.0 - gamma) * dt * a
+            a = (f[i, m] - c * ut - k * xt) * inverse
+            x = xt + beta * dt * dt * a
+            u = ut + gamma * dt * a
+            q[i, m], v[i, m] = x, u
+    return q, v
+
+
+def _internal_damping(res) -> float:
+    """β of C = α M + β K (s): the part of the damping that is internal (0 without Rayleigh)."""
+    return float(getattr(res.beam, "stiffness_damping", 0.0))
 
 
 def wheel_forces(res) -> tuple[np.ndarray, np.ndarray]:
@@ -93,8 +189,13 @@ def load_effect(res, kind: str, x) -> np.ndarray:
     x = res.beam.check_position(x)
     forces, positions = _on_span(res)
     static = _static_part(res, kind, x, forces, positions)
-    modal = res.beam.modal_effect(kind, x, res.n_modes)            # (*x, N)
-    return static + np.einsum("tn,...n->t...", _modal_residual(res), modal)
+    modal = res.beam.modal_effect(kind, x, modes_used(res))        # (*x, n)
+    residual, velocity = _dynamic_parts(res)
+    dynamic = residual
+    beta = _internal_damping(res)
+    if beta and kind in ("moment", "shear"):  # forces carry the internal damping stress
+        dynamic = residual + beta * velocity
+    return static + np.einsum("tn,...n->t...", dynamic, modal)
 
 
 def modal_sum(res, kind: str, x) -> np.ndarray:
@@ -108,4 +209,7 @@ def reactions(res) -> np.ndarray:
     """Upward reaction of every support over the run, (nt, n_supports), N, mode-acceleration."""
     forces, positions = _on_span(res)
     static = np.einsum("tj,tjk->tk", forces, res.beam.static_reactions(positions))
-    return static + _modal_residual(res) @ res.beam.modal_reactions(res.n_modes).T
+    residual, velocity = _dynamic_parts(res)
+    beta = _internal_damping(res)
+    dynamic = residual + beta * velocity if beta else residual
+    return static + dynamic @ res.beam.modal_reactions(modes_used(res)).T

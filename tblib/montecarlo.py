@@ -11,6 +11,7 @@ numbers do not depend on the executor or on the chunking.
 
 from __future__ import annotations
 
+import contextlib
 import dataclasses
 
 import numpy as np
@@ -25,6 +26,11 @@ PEAKS = ("max_deflection", "max_acceleration", "max_car_body_acceleration", "max
 #: Tasks a study is split into by default: enough to keep a few workers busy, few enough to
 #: amortise the cost of sending a task.
 DEFAULT_TASKS = 16
+#: Most samples of one study. Each sample is a whole run (a tenth of a second to seconds), so
+#: 100 000 already take hours to days, and pin the 99th percentile to ±0.03 % in rank; more is
+#: a mistyped number, which would spend minutes spawning seeds before the first run
+#: (``SeedSequence(seed).spawn(10**9)`` alone runs out of memory or time).
+MAX_SAMPLES = 100_000
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -41,12 +47,15 @@ class IrregularityStudy:
         Peak |z̈| over the car bodies (the comfort measure of notebook 13: the unweighted peak
         vertical acceleration b_v of the car-body centre, against EN 1990 Table A2.9), m/s²;
         None for a vehicle without a car body.
-    max_wheel_load_variation : ndarray (n_samples,)
-        Peak |F_j(t) - P_j| / P_j over the wheels on the span (-).
+    max_wheel_load_variation : ndarray (n_samples,) or None
+        Peak |F_j(t) - P_j| / |P_j| over the wheels on the span that carry a static load
+        (P_j ≠ 0), see :func:`max_wheel_load_variation` (-); None for a vehicle none of whose
+        wheels carries a static load (the ratio is not defined).
     loss_of_contact : ndarray of bool (n_samples,)
         Whether a contact force became negative anywhere in the run (including the lead-in).
     smooth : dict
-        The same four peaks on the smooth track (one run), for comparison.
+        The same four peaks on the smooth track (one run), for comparison (None where the
+        field above is None).
     kind, wavelengths, speed, seed, lead_in, n_modes, dt, vehicle, beam
         The inputs.
 
@@ -115,24 +124,50 @@ class _Task:
     dt: float
 
 
-def peaks_on_bridge(res) -> dict[str, float]:
-    """The four peaks of :data:`PEAKS` of one run, from t = 0 on, and whether contact was lost."""
-    beam, vehicle = res.beam, res.vehicle
+def _car_body_dofs(vehicle: Vehicle) -> list[int]:
+    """Indices of the car-body heave DOFs (``z``, or ``z_…`` in a train) among ``vehicle.dof_names``."""
+    return [i for i, name in enumerate(vehicle.dof_names) if name == "z" or name.startswith("z_")]
+
+
+def max_wheel_load_variation(res) -> float | None:
+    """Peak |F_j(t) - P_j| / |P_j| of one run over the wheels on the span, (-).
+
+    Only the wheels that carry a static load (P_j ≠ 0) count: a wheel with P_j = 0 has no
+    ratio, and the others' peak is still the wheel-load variation of the vehicle. Returns None
+    when no wheel carries a static load (the quantity is not defined), and 0 when no loaded
+    wheel is on the span during the run.
+    """
+    loaded = res.vehicle.loads != 0.0
+    if not loaded.any():
+        return None
+    on = res.kinematics.on_span[:, loaded]
+    if not on.any():
+        return 0.0
+    loads = res.vehicle.loads[loaded]
+    return float(np.abs(res.contact_forces[:, loaded] / loads - 1.0)[on].max())
+
+
+def peaks_on_bridge(res) -> dict[str, float | bool | None]:
+    """The four peaks of :data:`PEAKS` of one run, from t = 0 on, and whether contact was lost.
+
+    A peak the vehicle does not have is None: the car-body acceleration of a vehicle without a
+    car body, the wheel-load variation of one whose wheels carry no static load
+    (:func:`max_wheel_load_variation`).
+    """
+    beam = res.beam
     on = res.t >= -1e-12 * res.dt
     band = beam.frequencies(res.n_modes) <= eurocode.acceleration_frequency_limit(beam) * (1.0 + 1e-12)
     # the point of Result.midspan: the middle of the span, or of a bridge's longest span
     shape = beam.mode_shapes(getattr(beam, "midspan_position", beam.span / 2.0), res.n_modes)
-    car_bodies = [i for i, name in enumerate(vehicle.dof_names) if name == "z" or name.startswith("z_")]
-    on_span = res.kinematics.on_span
-    variation = np.abs(res.contact_forces / vehicle.loads - 1.0)
+    car_bodies = _car_body_dofs(res.vehicle)
     return {"max_deflection": float(np.abs(res.q[on] @ shape).max()),
             "max_acceleration": float(np.abs(res.q_ddot[on][:, band] @ shape[band]).max()),
-            "max_car_body_acceleration": float(np.abs(res.y_ddot[on][:, car_bodies]).max()) if car_bodies else np.nan,
-            "max_wheel_load_variation": float(variation[on_span].max()) if on_span.any() else 0.0,
+            "max_car_body_acceleration": float(np.abs(res.y_ddot[on][:, car_bodies]).max()) if car_bodies else None,
+            "max_wheel_load_variation": max_wheel_load_variation(res),
             "loss_of_contact": bool(res.loss_of_contact.any())}
 
 
-def _run_chunk(task: _Task, seeds) -> dict[str, np.ndarray]:
+def _run_chunk(task: _Task, seeds) -> dict[str, np.ndarray | None]:
     """The peaks of the samples with the given seeds (one task of a study)."""
     rows = []
     for seed in seeds:
@@ -140,7 +175,47 @@ def _run_chunk(task: _Task, seeds) -> dict[str, np.ndarray]:
         res = simulate(task.vehicle, task.beam, task.speed, n_modes=task.n_modes, dt=task.dt,
                        irregularity=profile, lead_in=task.lead_in)
         rows.append(peaks_on_bridge(res))
-    return {name: np.array([row[name] for row in rows]) for name in rows[0]}
+    # whether a peak is defined depends on the vehicle only: the same for every row
+    return {name: None if rows[0][name] is None else np.array([row[name] for row in rows]) for name in rows[0]}
+
+
+#: What an executor must be (for the messages of :func:`_check_executor` and :func:`_run_tasks`).
+_EXECUTOR = ("an object whose submit(fn, *args) returns a concurrent.futures.Future-like object with "
+             "result(), e.g. concurrent.futures.ProcessPoolExecutor(2) or ipyparallel.Client().executor()")
+
+
+def _check_executor(executor) -> None:
+    """Refuse (:class:`ParameterTypeError`) anything but an executor instance with a callable ``submit``."""
+    if isinstance(executor, type) or not callable(getattr(executor, "submit", None)):
+        got = (f"the class {executor.__name__} itself (create one, e.g. {executor.__name__}(2))"
+               if isinstance(executor, type) else f"{type(executor).__name__} {executor!r}")
+        raise _checks.ParameterTypeError(f"executor must be a concurrent.futures.Executor instance, {_EXECUTOR}; "
+                                         f"got {got}")
+
+
+def _run_tasks(executor, task: _Task, chunks) -> list[dict]:
+    """The peaks of every chunk, each chunk one task of ``executor``, in the order of ``chunks``.
+
+    If anything interrupts the wait (Ctrl-C, a task that raised, a bad future), the tasks not
+    yet started are cancelled at once, so that the study stops now rather than after every
+    sample has run, and the exception goes on.
+    """
+    futures = []
+    try:
+        for chunk in chunks:
+            future = executor.submit(_run_chunk, task, chunk)
+            if not callable(getattr(future, "result", None)):
+                raise _checks.ParameterTypeError(f"executor must be {_EXECUTOR}; its submit returned "
+                                                 f"{type(future).__name__} {future!r}")
+            futures.append(future)
+        return [future.result() for future in futures]
+    except BaseException:
+        for future in futures:
+            # cancel() stops a task that has not started (and does nothing to one running or done);
+            # a future without it, or whose cancel fails, must not hide the exception being raised
+            with contextlib.suppress(Exception):
+                future.cancel()
+        raise
 
 
 def irregularity_study(vehicle: Vehicle, beam, speed: float, kind: str = "FRA4", n_samples: int = 200,
@@ -157,13 +232,16 @@ def irregularity_study(vehicle: Vehicle, beam, speed: float, kind: str = "FRA4",
         A spectrum of :data:`tblib.track.SPECTRA` (``"FRA1"`` … ``"FRA6"``, ``"German low"``,
         ``"German high"``).
     n_samples : int
-        Number of random tracks (>= 1).
+        Number of random tracks, 1 to :data:`MAX_SAMPLES`.
     seed : int
         Seed of the study: sample i uses ``numpy.random.SeedSequence(seed).spawn(n_samples)[i]``.
     executor : concurrent.futures.Executor, optional
-        Where the tasks run: None (default) runs them here, one after the other; a
-        ``ProcessPoolExecutor`` or ``ipyparallel.Client().executor()`` runs them in parallel.
-        The results are the same.
+        Where the tasks run: None (default) runs them here, one after the other; an executor
+        instance (its ``submit(fn, *args)`` returns a ``concurrent.futures.Future``-like object),
+        e.g. ``ProcessPoolExecutor(2)`` or ``ipyparallel.Client().executor()``, runs them in
+        parallel. The results are the same. On Ctrl-C, or when a task fails, the tasks not yet
+        started are cancelled and the exception is raised at once (tasks already running finish
+        in their workers).
     wavelengths : (float, float)
         Band of the random profiles, m.
     n_modes, dt, lead_in
@@ -192,18 +270,20 @@ def irregularity_study(vehicle: Vehicle, beam, speed: float, kind: str = "FRA4",
     speed = _checks.positive("speed", speed)
     kind = track.spectrum_name(kind)
     n_samples = _checks.positive_int("n_samples", n_samples)
+    if n_samples > MAX_SAMPLES:
+        raise ValueError(f"n_samples must lie in [1, {MAX_SAMPLES}] (each sample is a whole run: {MAX_SAMPLES} "
+                         f"already take hours), got {n_samples}")
     seed = _checks.non_negative_int("seed", seed)
     wavelengths = track._band(wavelengths)
     n_modes = _checks.positive_int("n_modes", n_modes)
     dt = _checks.positive("dt", dt)
+    if executor is not None:
+        _check_executor(executor)
     # the smooth-track run first: it checks the vehicle and the bridge as simulate does
     smooth = peaks_on_bridge(simulate(vehicle, beam, speed, n_modes=n_modes, dt=dt))
     lead_in = default_lead_in(vehicle, speed) if lead_in is None else _checks.non_negative("lead_in", lead_in)
     chunk_size = (-(-n_samples // DEFAULT_TASKS) if chunk_size is None
                   else _checks.positive_int("chunk_size", chunk_size))
-    if executor is not None and not callable(getattr(executor, "submit", None)):
-        raise _checks.ParameterTypeError(f"executor must be a concurrent.futures.Executor (with submit), "
-                                         f"got {type(executor).__name__}")
 
     if length is None:
         # whole metres, a metre to spare for the last time step, at least the longest wavelength
@@ -213,16 +293,10 @@ def irregularity_study(vehicle: Vehicle, beam, speed: float, kind: str = "FRA4",
                  length=length, lead_in=lead_in, n_modes=n_modes, dt=dt)
     seeds = np.random.SeedSequence(seed).spawn(n_samples)
     chunks = [seeds[i:i + chunk_size] for i in range(0, n_samples, chunk_size)]
-    if executor is None:
-        parts = [_run_chunk(task, chunk) for chunk in chunks]
-    else:
-        futures = [executor.submit(_run_chunk, task, chunk) for chunk in chunks]
-        parts = [future.result() for future in futures]
-    peaks = {name: np.concatenate([part[name] for part in parts]) for name in parts[0]}
-    has_car_body = not np.all(np.isnan(peaks["max_car_body_acceleration"]))
-    if not has_car_body:
-        peaks["max_car_body_acceleration"] = None
-        smooth["max_car_body_acceleration"] = None
+    parts = ([_run_chunk(task, chunk) for chunk in chunks] if executor is None
+             else _run_tasks(executor, task, chunks))
+    peaks = {name: None if parts[0][name] is None else np.concatenate([part[name] for part in parts])
+             for name in parts[0]}
     return IrregularityStudy(vehicle=rolling_vehicle(vehicle), beam=beam, speed=speed, kind=kind,
                              wavelengths=wavelengths, seed=seed, lead_in=lead_in, n_modes=n_modes, dt=dt,
                              smooth={name: smooth[name] for name in PEAKS}, **peaks)

@@ -90,13 +90,19 @@ def panels_3_1(dt_high: float = 0.02, dt_low: float = 0.001, speed: float = stud
                n_modes: int = 5, amplitude: float = 0.0, frequency: float = 0.0) -> Panels:
     """Newmark against the closed form for a moving force: large dt (left), small dt (right).
 
-    With ``amplitude`` ≠ 0 the force is harmonic (the MHFM of Fig. 3-2).
+    With ``amplitude`` ≠ 0 the force is harmonic (the MHFM of Fig. 3-2). A coarse dt is what the
+    figure shows, against the closed form: its :class:`~tblib.DiscretisationWarning` is not
+    repeated here.
     """
+    import warnings
+
     car, beam = Carriage.mark4(), Beam.skidtrask()
     vehicle = models.mhfm(car, amplitude, frequency) if amplitude else models.mcfm(car)
     panels = []
     for dt in (dt_high, dt_low):
-        res = simulate(vehicle, beam, speed, n_modes=n_modes, dt=dt)
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore", _checks.DiscretisationWarning)
+            res = simulate(vehicle, beam, speed, n_modes=n_modes, dt=dt)
         t = np.linspace(0.0, res.t[-1], 801)
         exact = analytic.moving_harmonic_force(t, beam.span / 2.0, beam, car.weight, speed, amplitude, frequency,
                                                n_modes=n_modes)
@@ -197,7 +203,8 @@ def panels_3_12(factors=studies.THESIS_STUDIES["suspension_factor"], speed: floa
 def panels_3_13(factors=studies.THESIS_STUDIES["suspension_factor"], speed: float = studies.THESIS_SPEED,
                 n_modes: int = 5) -> Panels:
     """|difference| of the mid-span from the Table 2 suspension (factor 1) for the other factors."""
-    runs = _carriage_lines("ks+cs", tuple(factors) + (1.0,), speed, n_modes)
+    factors = tuple(factors)
+    runs = _carriage_lines("ks+cs", factors + ((1.0,) if 1.0 not in factors else ()), speed, n_modes)
     _, reference = runs.pop(_CARRIAGE_STUDY_LABELS["ks+cs"](1.0))
     return [{f"|{label} - Table 2|": (t, np.abs(w - reference)) for label, (t, w) in runs.items()}]
 

@@ -11,7 +11,7 @@ from . import _checks
 from .assembly import WheelKinematics
 from . import load_effects
 from .bridge import BridgeModel
-from .vehicle import Vehicle
+from .vehicle import UnknownNameError, Vehicle
 
 
 @dataclasses.dataclass(frozen=True, eq=False)
@@ -33,6 +33,14 @@ class Result:
         The inputs of the run.
     kinematics : WheelKinematics
         Wheel positions and windowed mode shapes at every step.
+    beta, gamma : float
+        The Newmark parameters of the run.
+    mode_rule : str
+        How ``n_modes`` was chosen: given, or by the rule of :func:`tblib.simulation.default_modes`.
+    load_effect_modes : int, optional
+        The modes the load effects (moment, shear, rotation, reactions) sum: ``n_modes``
+        (None, the default), or more on a Bridge whose modes the default rule chose, the
+        higher ones integrated one way (:mod:`tblib.load_effects`).
     """
 
     t: np.ndarray
@@ -49,6 +57,10 @@ class Result:
     n_modes: int
     convective: bool
     kinematics: WheelKinematics = dataclasses.field(repr=False)
+    beta: float = 0.25
+    gamma: float = 0.5
+    mode_rule: str = "given"
+    load_effect_modes: int | None = None
 
     # -- beam -----------------------------------------------------------------------------
     def _modal(self, x, modal: np.ndarray) -> np.ndarray:
@@ -148,12 +160,14 @@ class Result:
     def dof(self, name: str, derivative: int = 0) -> np.ndarray:
         """A vehicle DOF by its thesis name (``z``, ``alpha_c``, ``s_r`` …), or its time derivatives.
 
-        ``derivative`` 0, 1 or 2 gives displacement (m or rad), velocity, acceleration.
+        ``derivative`` 0, 1 or 2 gives displacement (m or rad), velocity, acceleration. An unknown
+        name raises :class:`~tblib.vehicle.UnknownNameError` (a ``KeyError`` and a ``ValueError``)
+        listing the vehicle's DOFs.
         """
         names = self.vehicle.dof_names
-        if name not in names:
+        if _checks.string("name (of a DOF)", name) not in names:
             allowed = ", ".join(names) if names else "none: this vehicle has no DOFs"
-            raise KeyError(f"unknown DOF {name!r} for {self.vehicle.name}; allowed names: {allowed}")
+            raise UnknownNameError(f"unknown DOF {name!r} for {self.vehicle.name}; allowed names: {allowed}")
         series = {0: self.y, 1: self.y_dot, 2: self.y_ddot}
         if isinstance(derivative, bool) or derivative not in series:
             raise ValueError(f"derivative must be 0, 1 or 2, got {derivative!r}")
@@ -193,10 +207,15 @@ class Result:
         return self.spring_elongations * self.vehicle.spring_stiffness + rate * self.vehicle.spring_damping
 
     def spring(self, name: str) -> np.ndarray:
-        """Elongation of one spring by name (e.g. ``"suspension"``, ``"secondary front"``), m."""
+        """Elongation of one spring by name (e.g. ``"suspension"``, ``"secondary front"``), m.
+
+        An unknown name raises :class:`~tblib.vehicle.UnknownNameError` (a ``KeyError`` and a
+        ``ValueError``) listing the vehicle's springs.
+        """
         names = self.vehicle.spring_names
-        if name not in names:
-            raise KeyError(f"unknown spring {name!r}; allowed names: {', '.join(names) or 'none'}")
+        if _checks.string("name (of a spring)", name) not in names:
+            allowed = ", ".join(names) if names else "none: this vehicle has no springs"
+            raise UnknownNameError(f"unknown spring {name!r} for {self.vehicle.name}; allowed names: {allowed}")
         return self.spring_elongations[:, names.index(name)]
 
     @functools.cached_property

@@ -154,18 +154,33 @@ def stiffness_ratio(system, dt: float, beta: float) -> float:
     return float(beta * dt**2 * np.max(np.abs(K).sum(axis=1) / np.diag(M)))
 
 
-def check_conditioning(system, dt: float, beta: float) -> None:
-    """Warn (:class:`IllConditionedWarning`) above :data:`STIFFNESS_RATIO_LIMIT`."""
+def damping_ratio(system, dt: float, gamma: float) -> float:
+    """γΔt c / m of the strongest damper of a :class:`tblib.assembly.System` against the vehicle
+    masses (Gershgorin bound, as :func:`stiffness_ratio`; 0 without vehicle DOFs)."""
+    parts = system.constant_parts
+    N = system.n_modes
+    if system.size == N:
+        return 0.0
+    C, M = parts.C0[N:, N:], parts.M0[N:, N:]
+    return float(gamma * dt * np.max(np.abs(C).sum(axis=1) / np.diag(M)))
+
+
+def check_conditioning(system, dt: float, beta: float, gamma: float = 0.5) -> None:
+    """Warn (:class:`IllConditionedWarning`) where the springs or the dampers are so strong for
+    ``dt`` that a step exceeds :data:`STIFFNESS_RATIO_LIMIT` times the masses it moves."""
     if not hasattr(system, "constant_parts"):
         return
-    ratio = stiffness_ratio(system, dt, beta)
-    if ratio > STIFFNESS_RATIO_LIMIT:
-        warnings.warn(
-            f"the springs are too stiff for dt = {dt:g} s: beta dt^2 k / m reaches {ratio:.2g}, above "
-            f"{STIFFNESS_RATIO_LIMIT:.0e}; each step then loses about {np.log10(ratio):.0f} of 16 digits and "
-            f"spring and contact forces may be wrong beyond 1e-6 (worse as k grows). Use a softer spring "
-            f"(a rigid link is a stiffness ~1e3 times the others, not 1e16 N/m) or a smaller dt",
-            IllConditionedWarning, stacklevel=3)
+    checks = (("dampers are too strong", "gamma dt c / m", damping_ratio(system, dt, gamma), "c",
+               "a weaker damper (a rigid link is not a damper of 1e24 N s/m)"),
+              ("springs are too stiff", "beta dt^2 k / m", stiffness_ratio(system, dt, beta), "k",
+               "a softer spring (a rigid link is a stiffness ~1e3 times the others, not 1e16 N/m)"))
+    for what, term, ratio, symbol, remedy in checks:
+        if ratio > STIFFNESS_RATIO_LIMIT:
+            warnings.warn(
+                f"the {what} for dt = {dt:g} s: {term} reaches {ratio:.2g}, above {STIFFNESS_RATIO_LIMIT:.0e}; "
+                f"each step then loses about {np.log10(ratio):.0f} of 16 digits and spring and contact forces "
+                f"may be wrong beyond 1e-6 (worse as {symbol} grows). Use {remedy} or a smaller dt",
+                IllConditionedWarning, stacklevel=3)
 
 
 def check_stability(system, dt: float, beta: float, gamma: float) -> None:
@@ -247,7 +262,7 @@ def newmark(system, beta: float = 0.25, gamma: float = 0.5) -> Solution:
     dt = float(t[1] - t[0])
     NewmarkConstants.from_parameters(dt, beta, gamma)  # checks dt, beta and gamma
     check_stability(system, dt, beta, gamma)
-    check_conditioning(system, dt, beta)
+    check_conditioning(system, dt, beta, gamma)
     n, n_steps = system.size, len(t)
     batch = tuple(getattr(system, "batch_shape", ()))
     x, v, a = (np.zeros(batch + (n_steps, n)) for _ in range(3))

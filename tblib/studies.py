@@ -19,9 +19,10 @@ from . import _checks, eurocode, models
 from .beam import Beam, _harmonics
 from .bridge import BridgeModel, check_bridge
 from .carriage import Carriage
+from .montecarlo import _car_body_dofs, max_wheel_load_variation
 from .results import Result
 from .simulation import history_width, simulate
-from .vehicle import Vehicle
+from .vehicle import UnknownNameError, Vehicle
 
 #: 100 km/h, the speed of the thesis (erratum E17: its code used 27.8 m/s).
 THESIS_SPEED = 100.0 / 3.6
@@ -40,6 +41,16 @@ THESIS_STUDIES = {
 THESIS_MODES = {"MCFM": 5, "MHFM": 5, "MMM": 3, "MSDMM": 1, "TAVBM": 1, "TBDIM": 5}
 
 
+def _distinct(name: str, values):
+    """``values`` if no two are equal, else a ``ValueError``: the runs of a study are keyed by
+    the value, and a dictionary cannot hold two runs under one key."""
+    unique, counts = np.unique(np.asarray(values), return_counts=True)
+    if np.any(counts > 1):
+        repeated = ", ".join(repr(value.item()) for value in unique[counts > 1])
+        raise ValueError(f"{name} must not repeat a value (the runs are keyed by it): {repeated} given more than once")
+    return values
+
+
 def compare_models(names, car: Carriage | None = None, beam: Beam | None = None, speed: float = THESIS_SPEED,
                    n_modes: int = 5, dt: float = 1e-3, **options) -> dict[str, Result]:
     """Run several thesis models (e.g. ``("MCFM", "MMM")``) on the same beam at the same speed.
@@ -48,19 +59,23 @@ def compare_models(names, car: Carriage | None = None, beam: Beam | None = None,
     """
     car = Carriage.mark4() if car is None else car
     beam = Beam.skidtrask() if beam is None else beam
-    names = _checks.items("names", names, str, 'model names such as ("MCFM", "MMM")')
+    names = _distinct("names", _checks.items("names", names, str, 'model names such as ("MCFM", "MMM")'))
     unknown = [name for name in names if name not in models.BUILDERS]
     if unknown:
-        raise ValueError(f"unknown model(s) {unknown}; allowed: {', '.join(models.BUILDERS)}")
+        raise UnknownNameError(f"unknown model(s) {unknown}; allowed: {', '.join(models.BUILDERS)}")
     return {name: simulate(models.BUILDERS[name](car), beam, speed, n_modes=n_modes, dt=dt, **options)
             for name in names}
 
 
 def speed_study(vehicle: Vehicle, speeds, beam: Beam | None = None, n_modes: int = 5, dt: float = 1e-3,
                 **options) -> dict[float, Result]:
-    """One run per speed (m/s), keyed by the speed."""
+    """One run per speed (m/s), keyed by the speed.
+
+    ``speeds`` are positive numbers (m/s), no two equal (a dictionary keyed by speed cannot hold
+    two runs at one speed).
+    """
     beam = Beam.skidtrask() if beam is None else beam
-    speeds = _checks.non_empty_array("speeds", speeds)
+    speeds = _distinct("speeds", _checks.positive_array("speeds", _checks.non_empty_array("speeds", speeds)))
     return {float(v): simulate(vehicle, beam, float(v), n_modes=n_modes, dt=dt, **options) for v in speeds}
 
 
@@ -71,6 +86,7 @@ def carriage_study(parameter: str, values, model: str = "TBDIM", car: Carriage |
     joined by ``+`` such as ``"ks+cs"``), keyed by the value.
 
     With ``relative=True`` the values are factors on the reference carriage's parameter(s).
+    No two values may be equal (the runs are keyed by the value).
     """
     car = Carriage.mark4() if car is None else car
     beam = Beam.skidtrask() if beam is None else beam
@@ -78,12 +94,12 @@ def carriage_study(parameter: str, values, model: str = "TBDIM", car: Carriage |
     known = [field.name for field in dataclasses.fields(Carriage)]
     for field in fields:
         if field not in known:
-            raise ValueError(f"unknown carriage parameter {field!r}; allowed: {', '.join(known)}")
+            raise UnknownNameError(f"unknown carriage parameter {field!r}; allowed: {', '.join(known)}")
     if not isinstance(model, str) or model not in models.BUILDERS:
-        raise ValueError(f"unknown model {model!r}; allowed: {', '.join(models.BUILDERS)}")
+        raise UnknownNameError(f"unknown model {model!r}; allowed: {', '.join(models.BUILDERS)}")
     relative = _checks.boolean("relative", relative)
     runs = {}
-    for value in _checks.non_empty_array("values", values):
+    for value in _distinct("values", _checks.non_empty_array("values", values)):
         changes = {field: (value * getattr(car, field) if relative else value) for field in fields}
         vehicle = models.BUILDERS[model](dataclasses.replace(car, **changes))
         runs[float(value)] = simulate(vehicle, beam, speed, n_modes=n_modes, dt=dt, **options)
@@ -123,7 +139,9 @@ class SpeedSweep:
     max_car_body_acceleration : ndarray or None
         Peak |z̈| over every car body of the vehicle, m/s²; None for moving loads.
     max_wheel_load_variation : ndarray or None
-        Peak |F_j(t) - P_j| / P_j over the wheels while on the span (-); None for moving loads.
+        Peak |F_j(t) - P_j| / |P_j| over the wheels that carry a static load (P_j ≠ 0) while on
+        the span (-), see :func:`tblib.montecarlo.max_wheel_load_variation`; None for moving
+        loads, and for a vehicle none of whose wheels carries a static load (not defined).
     static_deflection : float
         Peak quasi-static mid-span deflection under the axle loads, m.
     frequency_limit : float
@@ -329,7 +347,7 @@ def _dynamic_sweep(vehicle, beam, speeds, durations, n_modes, dt, band, convecti
     from .results import Result
     from .solver import newmark
 
-    car_bodies = [i for i, name in enumerate(vehicle.dof_names) if name == "z" or name.startswith("z_")]
+    car_bodies = _car_body_dofs(vehicle)
     order = np.argsort(durations)[::-1]  # similar durations together: little wasted time
     longest = int(np.ceil(durations.max() / dt)) + 1
     group = int(np.clip(_SWEEP_BUDGET // (longest * vehicle.n_wheels * n_modes), 1, _SWEEP_GROUP))
@@ -355,11 +373,13 @@ def _dynamic_sweep(vehicle, beam, speeds, durations, n_modes, dt, band, convecti
             peaks["max_acceleration"][index] = np.abs(res.q_ddot[:, band] @ midspan_shape[band]).max()
             if car_bodies:
                 peaks["max_car_body_acceleration"][index] = np.abs(res.y_ddot[:, car_bodies]).max()
-            on = res.kinematics.on_span
-            variation = np.abs(res.contact_forces / vehicle.loads - 1.0)
-            peaks["max_wheel_load_variation"][index] = variation[on].max() if on.any() else 0.0
+            variation = max_wheel_load_variation(res)
+            if variation is not None:
+                peaks["max_wheel_load_variation"][index] = variation
     if not car_bodies:
         peaks["max_car_body_acceleration"] = None
+    if variation is None:  # no wheel carries a static load: the same for every speed
+        peaks["max_wheel_load_variation"] = None
     return peaks
 
 

@@ -43,13 +43,56 @@ Random profiles
 Mech. Rev.* 44 (1991) 191): a sum of cosines at the wavenumbers Ω_k = k ΔΩ of the band, with
 amplitudes √(2 S(Ω_k) ΔΩ) and independent uniform random phases, evaluated for all samples at
 once by one inverse FFT. The profile is periodic with period ``length`` (ΔΩ = 2π/length).
+
+Ranges
+------
+Every wavelength tblib takes (of a harmonic, the length of a dip, a band, the wavenumbers of
+:func:`psd`) lies in [:data:`MIN_WAVELENGTH`, :data:`MAX_WAVELENGTH`] = [1 mm, 10 km], and every
+profile keeps |r| <= :data:`MAX_AMPLITUDE` = 1 m. Within these r, r' and r'' are finite (|r''| <=
+1 m × (2π / 1 mm)² ≈ 4e7 1/m); outside, the formulas overflow or underflow into inf, NaN or 0.
+Each profile knows its :attr:`Profile.shortest_wavelength`, which a time step must resolve
+(:func:`tblib.irregularity.check_profile_resolution`).
 """
 
 from __future__ import annotations
 
+import numbers
+
 import numpy as np
 
 from . import _checks
+
+# -- ranges ------------------------------------------------------------------------------------
+#: Shortest and longest wavelength (m) of a profile, a band or a spectrum tblib accepts. The
+#: FRA and German spectra are fitted to measured track over wavelengths of roughly 1–300 m;
+#: the range is kept far wider so that they can be extrapolated (short waves for contact
+#: springs, long waves for long spans), and ends where the physics does: the wheel–rail contact
+#: patch (~10 mm long) smooths out waves shorter than a few mm, and waves longer than 10 km are
+#: the line's design alignment, not an irregularity. At the ends the spectra are finite
+#: (FRA4: 34 m²/(rad/m) at 10 km; FRA at 1e-200 rad/m would be inf).
+MIN_WAVELENGTH, MAX_WAVELENGTH = 1e-3, 1e4
+#: Largest |r| (m) of a profile. Track irregularities are mm to a few cm; a metre is far beyond
+#: them (and is usually a profile given in mm), and keeps r'' finite down to MIN_WAVELENGTH.
+MAX_AMPLITUDE = 1.0
+#: Largest |x| (m) of the samples of a :class:`Profile`: beyond (a million km) the spline's
+#: arithmetic overflows.
+_MAX_COORDINATE = 1e9
+
+
+def _wavelength(name: str, value) -> float:
+    """A wavelength or a length (m) in [MIN_WAVELENGTH, MAX_WAVELENGTH]."""
+    value = _checks.positive(name, value)
+    if not MIN_WAVELENGTH <= value <= MAX_WAVELENGTH:
+        raise ValueError(f"{name} must lie in [{MIN_WAVELENGTH:g}, {MAX_WAVELENGTH:g}] m (1 mm to 10 km, "
+                         f"tblib.track.MIN_WAVELENGTH … MAX_WAVELENGTH), got {value:g} m")
+    return value
+
+
+def _amplitude(name: str, peak: float, how: str = "") -> None:
+    """Refuse a profile whose largest |r| (``peak``, m; ``how`` says how it is made) exceeds MAX_AMPLITUDE."""
+    if peak > MAX_AMPLITUDE:
+        raise ValueError(f"{name} must keep |r| <= {MAX_AMPLITUDE:g} m (tblib.track.MAX_AMPLITUDE; a profile is in "
+                         f"m, not mm), got {how}{peak:g} m")
 
 # -- spectra -----------------------------------------------------------------------------------
 #: FRA classes 1 … 6: A_v in cm²·rad/m (Garg & Dukkipati 1984; Zhai 2020).
@@ -81,16 +124,32 @@ SPECTRA = {**{f"FRA{i}": _fra(av) for i, av in enumerate(_FRA_AV, start=1)},
 
 def spectrum_name(kind: str) -> str:
     """The canonical name of a spectrum (``"fra4"`` -> ``"FRA4"``), or a ValueError listing them."""
-    if isinstance(kind, str):
-        key = " ".join(kind.replace("_", " ").split()).lower()
-        for name in SPECTRA:
-            if name.lower() == key:
-                return name
+    if not isinstance(kind, str):
+        raise _checks.ParameterTypeError(f"kind must be the name of a spectrum ({', '.join(SPECTRA)}), got "
+                                         f"{type(kind).__name__} {kind!r}")
+    key = " ".join(kind.replace("_", " ").split()).lower()
+    for name in SPECTRA:
+        if name.lower() == key:
+            return name
     raise ValueError(f"unknown spectrum kind {kind!r}; known spectra: {', '.join(SPECTRA)}")
 
 
 def psd(kind: str, wavenumber) -> np.ndarray:
-    """One-sided vertical-profile PSD S(Ω), m²/(rad/m), at wavenumbers Ω (rad/m, > 0).
+    """One-sided vertical-profile PSD S(Ω), m²/(rad/m), at wavenumbers Ω (rad/m).
+
+    Parameters
+    ----------
+    kind : str
+        A spectrum of :data:`SPECTRA` (case-insensitive).
+    wavenumber : float or array_like
+        Ω = 2π/λ, rad/m, in [2π/:data:`MAX_WAVELENGTH`, 2π/:data:`MIN_WAVELENGTH`] =
+        [6.283e-4, 6283] rad/m (wavelengths 10 km … 1 mm). The spectra are fitted to track over
+        roughly 1–300 m; beyond, the values are extrapolations of the formulas.
+
+    Returns
+    -------
+    numpy.ndarray
+        S(Ω), m²/(rad/m), of the shape of ``wavenumber``.
 
     Examples
     --------
@@ -99,17 +158,26 @@ def psd(kind: str, wavenumber) -> np.ndarray:
     """
     spectrum = SPECTRA[spectrum_name(kind)]
     omega = _checks.positive_array("wavenumber", wavenumber)
+    low, high = 2.0 * np.pi / MAX_WAVELENGTH, 2.0 * np.pi / MIN_WAVELENGTH
+    # 2π/λ computed by the caller at an end of the range may round just outside it
+    outside = omega[(omega < low * (1 - 1e-12)) | (omega > high * (1 + 1e-12))]
+    if outside.size:
+        raise ValueError(f"wavenumber must lie in [{low:.4g}, {high:.4g}] rad/m (wavelengths 1 mm … 10 km, "
+                         f"tblib.track.MIN_WAVELENGTH … MAX_WAVELENGTH), got {outside.flat[0]:g} rad/m")
     return spectrum(omega)
 
 
 def _band(wavelengths) -> tuple[float, float]:
-    """(shortest, longest) wavelength, m, checked."""
+    """(shortest, longest) wavelength, m, checked (each in [MIN_WAVELENGTH, MAX_WAVELENGTH])."""
     try:
+        if isinstance(wavelengths, (str, bytes)):  # "ab" would unpack into two characters
+            raise TypeError
         shortest, longest = wavelengths
     except (TypeError, ValueError):
-        raise ValueError(f"wavelengths must be a pair (shortest, longest) in m, got {wavelengths!r}") from None
-    shortest = _checks.positive("wavelengths[0] (shortest wavelength)", shortest)
-    longest = _checks.positive("wavelengths[1] (longest wavelength)", longest)
+        raise _checks.ParameterTypeError(f"wavelengths must be a pair (shortest, longest) in m, "
+                                         f"got {wavelengths!r}") from None
+    shortest = _wavelength("wavelengths[0] (shortest wavelength)", shortest)
+    longest = _wavelength("wavelengths[1] (longest wavelength)", longest)
     if not shortest < longest:
         raise ValueError(f"wavelengths must be in increasing order (shortest, longest), got {wavelengths!r}")
     return shortest, longest
@@ -136,12 +204,17 @@ class Profile:
     Parameters
     ----------
     x : array_like
-        Rail coordinates of the samples, m from the left support, strictly increasing.
+        Rail coordinates of the samples, m from the left support: 1-D, real, strictly
+        increasing, at least ``MIN_WAVELENGTH / 2`` = 0.5 mm apart (a spline through samples
+        Δx apart holds wavelengths down to 2 Δx), within ±1e9 m.
     r : array_like
-        Profile at ``x``, m, positive downward.
+        Profile at ``x``, m, positive downward: 1-D, real, as long as ``x``, |r| <=
+        :data:`MAX_AMPLITUDE`.
     period : float, optional
-        If given, the profile repeats with this period (m): ``x`` must then span exactly one
-        period, x[-1] - x[0] = period - (x[1] - x[0]) on an even grid, or ``r[-1] == r[0]``.
+        If given, the profile repeats with this period (m): ``x`` must then span one period,
+        either without its end (x[-1] - x[0] < period, e.g. x[-1] - x[0] = period - (x[1] -
+        x[0]) on an even grid) or with it (x[-1] - x[0] = period and ``r[-1] == r[0]``; the last
+        sample is then dropped).
 
     Examples
     --------
@@ -149,6 +222,8 @@ class Profile:
     >>> prof = Profile(x, 1e-3 * np.sin(x))
     >>> round(float(prof(2.0)) * 1e3, 6), round(float(prof.slope(0.0)) * 1e3, 4)
     (0.909297, 1.0)
+    >>> round(prof.shortest_wavelength, 9)  # twice the sample spacing, m
+    0.2
     """
 
     #: Where the profile is defined (m); infinite for analytic and periodic profiles.
@@ -156,27 +231,59 @@ class Profile:
     #: The period (m) of a periodic profile, else None. A run longer than one period would
     #: see the same track twice.
     period: float | None = None
+    #: Set by each constructor: the shortest wavelength (m) and the largest |r| (m).
+    _shortest: float
+    _peak: float
 
     def __init__(self, x, r, period: float | None = None):
         from scipy.interpolate import CubicSpline
 
-        x = _checks.finite_array("x", x).ravel()
-        r = _checks.finite_array("r", r).ravel()
+        x, r = _samples("x", x), _samples("r", r)
         if x.size != r.size or x.size < 4:
             raise ValueError(f"x and r must have the same length, at least 4 samples; got {x.size} and {r.size}")
         if np.any(np.diff(x) <= 0.0):
             raise ValueError("x must be strictly increasing")
+        if np.abs(x).max() > _MAX_COORDINATE:
+            raise ValueError(f"x must lie within ±{_MAX_COORDINATE:g} m, got [{x[0]:g}, {x[-1]:g}] m")
+        peak = float(np.abs(r).max())
+        _amplitude("r", peak, "max |r| = ")
         if period is None:
-            self._spline = CubicSpline(x, r)
+            knots, values, ends = x, r, "not-a-knot"
             self.extent = (float(x[0]), float(x[-1]))
         else:
             period = _checks.positive("period", period)
-            if x[-1] - x[0] >= period * (1.0 + 1e-12):
-                raise ValueError(f"the samples span {x[-1] - x[0]:g} m, more than the period {period:g} m")
-            self._spline = CubicSpline(np.append(x, x[0] + period), np.append(r, r[0]), bc_type="periodic")
+            span = x[-1] - x[0]
+            if span >= period * (1.0 + 1e-12):
+                raise ValueError(f"the samples span {span:g} m, more than the period {period:g} m")
+            if span > period * (1.0 - 1e-12):  # the last sample is the first one period on
+                if abs(r[-1] - r[0]) > 1e-12 * peak:
+                    raise ValueError(f"x spans the whole period {period:g} m, so r[-1] must equal r[0]; got "
+                                     f"r[0] = {r[0]:g} m and r[-1] = {r[-1]:g} m")
+                x, r = x[:-1], r[:-1]
+            knots, values, ends = np.append(x, x[0] + period), np.append(r, r[0]), "periodic"
             self.period = period
+        spacing = float(np.diff(knots).min())
+        if spacing < MIN_WAVELENGTH / 2.0:
+            wrap = " (with the wrap from x[-1] to x[0] + period)" if self.period is not None else ""
+            raise ValueError(f"x: samples {spacing:g} m apart{wrap} hold wavelengths down to {2 * spacing:g} m, "
+                             f"below tblib.track.MIN_WAVELENGTH = {MIN_WAVELENGTH:g} m; space them at least "
+                             f"{MIN_WAVELENGTH / 2:g} m apart")
+        self._spline = CubicSpline(knots, values, bc_type=ends)
         self._origin = float(x[0])
         self.x, self.r = x, r
+        self._shortest, self._peak = 2.0 * spacing, peak
+
+    @property
+    def shortest_wavelength(self) -> float:
+        """The shortest wavelength (m) the profile holds, which a run's time step must resolve.
+
+        A harmonic's wavelength; a dip's length ℓ (the wavelength of its cosine); the shortest
+        wavelength of a random profile's band; twice the smallest sample spacing of a sampled
+        profile (its Nyquist wavelength; for a periodic one including the wrap from the last
+        sample to the first); a scaled profile's base's. See
+        :func:`tblib.irregularity.check_profile_resolution`.
+        """
+        return self._shortest
 
     def _derivative(self, x: np.ndarray, order: int) -> np.ndarray:
         if self.period is not None:
@@ -216,7 +323,7 @@ class Profile:
         return self.extent[0] <= low + 1e-9 and high <= self.extent[1] + 1e-9
 
     def __mul__(self, factor) -> "Profile":
-        """The profile scaled by a number (``2 * prof`` doubles every r)."""
+        """The profile scaled by a number (``2 * prof`` doubles every r), within MAX_AMPLITUDE."""
         return _Scaled(self, _checks.finite("factor", factor))
 
     __rmul__ = __mul__
@@ -227,11 +334,21 @@ class Profile:
         return f"Profile({len(self.x)} samples {kind})"
 
 
+def _samples(name: str, values) -> np.ndarray:
+    """The samples ``x`` or ``r`` of a :class:`Profile`: a 1-D array of finite reals."""
+    array = _checks.finite_array(name, values)
+    # ravel() would silently join the rows of a 2-D table into one profile
+    if array.ndim != 1:
+        raise ValueError(f"{name} must be a 1-D array of samples, got an array of shape {array.shape}")
+    return array
+
+
 class _Analytic(Profile):
     """A profile given by formulas for r, r', r'' (defined for every x)."""
 
-    def __init__(self, functions, description: str):
+    def __init__(self, functions, description: str, shortest: float, peak: float):
         self._functions, self._description = functions, description
+        self._shortest, self._peak = shortest, peak
 
     def _derivative(self, x, order):
         return self._functions[order](x)
@@ -242,8 +359,10 @@ class _Analytic(Profile):
 
 class _Scaled(Profile):
     def __init__(self, base: Profile, factor: float):
+        _amplitude("factor", abs(factor) * base._peak, f"{abs(factor):g} × the profile's max |r| {base._peak:g} m = ")
         self._base, self._factor = base, factor
         self.extent, self.period = base.extent, base.period
+        self._shortest, self._peak = base.shortest_wavelength, abs(factor) * base._peak
 
     def _derivative(self, x, order):
         return self._factor * self._base._derivative(x, order)
@@ -253,8 +372,17 @@ class _Scaled(Profile):
 
 
 def harmonic(amplitude: float, wavelength: float, phase: float = 0.0) -> Profile:
-    """r(x) = a sin(2π x / λ + φ): a periodic corrugation of amplitude ``amplitude`` (m) and
-    wavelength ``wavelength`` (m, > 0), phase ``phase`` (rad).
+    """r(x) = a sin(2π x / λ + φ): a periodic corrugation.
+
+    Parameters
+    ----------
+    amplitude : float
+        a, m, |a| <= :data:`MAX_AMPLITUDE`.
+    wavelength : float
+        λ, m, in [:data:`MIN_WAVELENGTH`, :data:`MAX_WAVELENGTH`] = [1 mm, 10 km], so that
+        r'' = -(2π/λ)² r stays finite. Also the profile's :attr:`~Profile.shortest_wavelength`.
+    phase : float
+        φ, rad.
 
     Examples
     --------
@@ -263,22 +391,34 @@ def harmonic(amplitude: float, wavelength: float, phase: float = 0.0) -> Profile
     (0.001, -0.000274156)
     """
     a = _checks.finite("amplitude", amplitude)
-    k = 2.0 * np.pi / _checks.positive("wavelength", wavelength)
+    _amplitude("amplitude", abs(a))
+    wavelength = _wavelength("wavelength", wavelength)
+    k = 2.0 * np.pi / wavelength
     phase = _checks.finite("phase", phase)
     return _Analytic((lambda x: a * np.sin(k * x + phase), lambda x: a * k * np.cos(k * x + phase),
                       lambda x: -a * k**2 * np.sin(k * x + phase)),
-                     f"harmonic: amplitude {a:g} m, wavelength {2 * np.pi / k:g} m")
+                     f"harmonic: amplitude {a:g} m, wavelength {wavelength:g} m", wavelength, abs(a))
 
 
 def dip(depth: float, length: float, at: float) -> Profile:
     """One smooth dip r(x) = (d/2)(1 + cos(2π (x - x₀)/ℓ)) for |x - x₀| < ℓ/2, else 0.
 
-    A local defect such as a weld or a soft spot: ``depth`` d (m, positive downward),
-    ``length`` ℓ (m, > 0), centred at ``at`` x₀ (m from the left support). The slope is
-    continuous; the curvature jumps at the ends, as for a real dip of this shape.
+    A local defect such as a weld or a soft spot. The slope is continuous; the curvature jumps
+    at the ends, as for a real dip of this shape.
+
+    Parameters
+    ----------
+    depth : float
+        d, m (positive downward), |d| <= :data:`MAX_AMPLITUDE`.
+    length : float
+        ℓ, m, in [:data:`MIN_WAVELENGTH`, :data:`MAX_WAVELENGTH`] = [1 mm, 10 km]: the wavelength
+        of the cosine, and so the profile's :attr:`~Profile.shortest_wavelength`.
+    at : float
+        x₀, the centre, m from the left support.
     """
     d = _checks.finite("depth", depth)
-    ell = _checks.positive("length", length)
+    _amplitude("depth", abs(d))
+    ell = _wavelength("length", length)
     x0 = _checks.finite("at", at)
     k = 2.0 * np.pi / ell
 
@@ -287,23 +427,28 @@ def dip(depth: float, length: float, at: float) -> Profile:
 
     return _Analytic((inside(lambda s: d / 2.0 * (1.0 + np.cos(k * s))), inside(lambda s: -d / 2.0 * k * np.sin(k * s)),
                       inside(lambda s: -d / 2.0 * k**2 * np.cos(k * s))),
-                     f"dip: depth {d:g} m, length {ell:g} m at x = {x0:g} m")
+                     f"dip: depth {d:g} m, length {ell:g} m at x = {x0:g} m", ell, abs(d))
 
 
 #: Samples per shortest wavelength of a random profile. r, r' and r'' are each sampled exactly
 #: (from the cosine sum) and interpolated linearly between samples: the error is at most
 #: (k dx)²/8 = 0.12 % of each wave's amplitude at the shortest wavelength.
 SAMPLES_PER_WAVELENGTH = 64
+#: Most samples of a random profile: SAMPLES_PER_WAVELENGTH × length / wavelengths[0] may not
+#: exceed it. 2**24 samples of r, r', r'' and x take 0.5 GB (about 1.5 GB while they are
+#: made); they hold 262 km of track with a shortest wavelength of 1 m, 26 km with 0.1 m.
+MAX_PROFILE_SAMPLES = 2**24
 
 
 class _Spectral(Profile):
     """A periodic profile sampled with its exact slope and curvature on an even grid."""
 
-    def __init__(self, x, samples, period: float):
-        self.x, self.r = x, samples[0]
-        self._samples, self.period, self._origin = samples, period, float(x[0])
-        # each row wrapped around once more, so that sample i + 1 exists for every i
-        self._wrapped = np.concatenate([samples, samples[:, :1]], axis=1)
+    def __init__(self, x, wrapped, period: float, shortest: float):
+        # ``wrapped``: the rows r, r', r'' at x, each with its first sample appended, so that
+        # sample i + 1 exists for every i
+        self.x, self.r, self._wrapped = x, wrapped[0, :-1], wrapped
+        self.period, self._origin = period, float(x[0])
+        self._shortest, self._peak = shortest, float(np.abs(self.r).max())
 
     def _interpolate(self, x, orders) -> list[np.ndarray]:
         n = self.x.size
@@ -333,10 +478,15 @@ def random_profile(kind: str, length: float, seed=None, wavelengths=(1.0, 80.0))
     length : float
         Period of the profile, m (>= the longest wavelength). Make it at least as long as the
         vehicle's path (see :func:`tblib.simulate`): a longer run would see the track repeat.
-    seed : int, numpy.random.SeedSequence or numpy.random.Generator, optional
-        Seed of the random phases; the same seed gives the same profile.
+    seed : None, int, numpy.random.SeedSequence or numpy.random.Generator, optional
+        Seed of the random phases (an int >= 0); the same seed gives the same profile. None:
+        fresh entropy from the operating system.
     wavelengths : (float, float)
-        Shortest and longest wavelength kept, m (0 < shortest < longest).
+        Shortest and longest wavelength kept, m, each in [:data:`MIN_WAVELENGTH`,
+        :data:`MAX_WAVELENGTH`] = [1 mm, 10 km], shortest < longest. The shortest is the
+        profile's :attr:`~Profile.shortest_wavelength`. The samples,
+        :data:`SAMPLES_PER_WAVELENGTH` × length / shortest, may not exceed
+        :data:`MAX_PROFILE_SAMPLES`: length <= 262 144 m × (shortest / 1 m).
 
     Returns
     -------
@@ -356,8 +506,16 @@ def random_profile(kind: str, length: float, seed=None, wavelengths=(1.0, 80.0))
     shortest, longest = _band(wavelengths)
     if length < longest:
         raise ValueError(f"length must be at least the longest wavelength, {longest:g} m, got {length:g} m")
-    rng = np.random.default_rng(seed)
-    n = next_fast_len(int(np.ceil(SAMPLES_PER_WAVELENGTH * length / shortest)), real=True)
+    count = SAMPLES_PER_WAVELENGTH * length / shortest
+    if count > MAX_PROFILE_SAMPLES:
+        per_metre = MAX_PROFILE_SAMPLES / SAMPLES_PER_WAVELENGTH
+        raise ValueError(f"length = {length:g} m with wavelengths[0] = {shortest:g} m needs {count:.3g} samples "
+                         f"({SAMPLES_PER_WAVELENGTH} per shortest wavelength), more than "
+                         f"tblib.track.MAX_PROFILE_SAMPLES = {MAX_PROFILE_SAMPLES}: for wavelengths[0] = {shortest:g} m "
+                         f"the largest length is {per_metre * shortest:g} m (length <= {per_metre:g} × wavelengths[0]); "
+                         f"shorten length or lengthen wavelengths[0]")
+    rng = _generator(seed)
+    n = next_fast_len(int(np.ceil(count)), real=True)
     n += n % 2
     d_omega = 2.0 * np.pi / length
     k = np.arange(n // 2 + 1)
@@ -369,5 +527,18 @@ def random_profile(kind: str, length: float, seed=None, wavelengths=(1.0, 80.0))
     # Σ_k A_k cos(Ω_k x_m + φ_k) at x_m = m L / n is n/2 · irfft(A_k e^{iφ_k}); each
     # derivative multiplies the terms by iΩ_k
     terms = amplitude * np.exp(1j * phases) * (n / 2.0)
-    samples = irfft(np.stack([terms, 1j * omega * terms, -omega**2 * terms]), n, axis=-1)
-    return _Spectral(np.arange(n) * (length / n), samples, period=length)
+    wrapped = np.empty((3, n + 1))
+    for row, derivative in enumerate((1.0, 1j * omega, -omega**2)):  # a row at a time: less memory at once
+        wrapped[row, :n] = irfft(derivative * terms, n)
+    wrapped[:, n] = wrapped[:, 0]
+    return _Spectral(np.arange(n) * (length / n), wrapped, period=length, shortest=shortest)
+
+
+def _generator(seed) -> np.random.Generator:
+    """The generator of ``seed`` (None, an int >= 0, a SeedSequence or a Generator)."""
+    if seed is None or isinstance(seed, (np.random.SeedSequence, np.random.Generator)):
+        return np.random.default_rng(seed)
+    if isinstance(seed, bool) or not isinstance(seed, numbers.Integral):
+        raise _checks.ParameterTypeError(f"seed must be None, a non-negative integer, a numpy.random.SeedSequence "
+                                         f"or a numpy.random.Generator, got {type(seed).__name__} {seed!r}")
+    return np.random.default_rng(_checks.non_negative_int("seed", seed))

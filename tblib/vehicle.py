@@ -31,6 +31,40 @@ from . import _checks
 #: ``(name, position)`` with the position in m behind the first axle.
 Attachment = Union[str, tuple]
 
+#: Largest stiffness of a spring (and of a wheel's contact spring), N/m, and largest damping of
+#: a dashpot, N·s/m: some eleven orders of magnitude above the stiffest part of a real train on
+#: its track (the Hertz contact, ~1.5e9 N/m), fifteen above a damper (~1e5 N·s/m). Measured on
+#: the TBDIM with its secondary suspension made stiffer or more damped: 1e20 still gives the
+#: contact forces to 1e-3 at dt = 0.1 to 10 ms, 1e25 gives singular matrices or forces of
+#: 1e19 N, larger values NaN (:class:`tblib.solver.IllConditionedWarning` warns long before).
+MAX_STIFFNESS = 1e20
+MAX_DAMPING = 1e20
+#: Largest lever arm of a spring on a pitching body: the distance from the body's centre to the
+#: point the spring is attached to, m. A rigid car body is at most ~30 m long (lever arms up to
+#: ~15 m); beyond a kilometre a position is a typo, and the pitch stiffness k ξ² of a spring
+#: grows with its square (at ξ = 1e300 m it overflows to infinity). At this bound and
+#: :data:`MAX_STIFFNESS` a run is still finite.
+MAX_LEVER_ARM = 1000.0
+
+
+class UnknownNameError(KeyError, ValueError):
+    """A name (of a DOF, a spring, a part, a model …) that does not exist; the message lists those that do.
+
+    Both a ``KeyError`` (a failed lookup, Python's convention) and a ``ValueError`` (so that
+    ``except ValueError`` catches every bad input to tblib).
+    """
+
+    # KeyError's str() is the repr of its argument, in quotes: show the plain message instead
+    __str__ = BaseException.__str__
+
+
+def _bounded(name: str, value, largest: float, unit: str, positive: bool) -> float:
+    """A finite number > 0 (``positive``) or >= 0, at most ``largest`` (in ``unit``)."""
+    value = _checks.positive(name, value) if positive else _checks.non_negative(name, value)
+    if value > largest:
+        raise ValueError(f"{name} must be at most {largest:.0e} {unit}, got {value:g} {unit}")
+    return value
+
 
 @dataclasses.dataclass(frozen=True)
 class Wheel:
@@ -49,9 +83,10 @@ class Wheel:
     amplitude, frequency : float, optional
         Harmonic load P (1 + A sin Ω t): amplitude A (-) and Ω (rad/s); 0 for a constant load.
     contact_stiffness : float, optional
-        Linearised Hertz contact stiffness between this wheel and the rail, N/m (> 0). None
-        (default): rigid contact, the wheel follows the rail. With a value the unsprung mass
-        rides on that spring (see :func:`tblib.irregularity.rolling_vehicle`).
+        Linearised Hertz contact stiffness between this wheel and the rail, N/m (> 0, at most
+        :data:`MAX_STIFFNESS`). None (default): rigid contact, the wheel follows the rail. With
+        a value the unsprung mass rides on that spring (see
+        :func:`tblib.irregularity.rolling_vehicle`).
     """
 
     name: str
@@ -75,7 +110,8 @@ class Wheel:
                              f"and amplitude = {self.amplitude:g}")
         if self.contact_stiffness is not None:  # the track's wheel-rail contact (tblib.irregularity)
             object.__setattr__(self, "contact_stiffness",
-                               _checks.positive(f"{self.name} contact_stiffness", self.contact_stiffness))
+                               _bounded(f"{self.name} contact_stiffness", self.contact_stiffness, MAX_STIFFNESS,
+                                        "N/m", positive=True))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -131,11 +167,13 @@ class Spring:
     name : str
         Unique name, e.g. ``"secondary front"``.
     stiffness : float
-        k, N/m (> 0).
+        k, N/m (> 0, at most :data:`MAX_STIFFNESS`).
     damping : float
-        c, N·s/m (>= 0).
+        c, N·s/m (>= 0, at most :data:`MAX_DAMPING`).
     upper : str or (str, float)
-        The upper point: a body's name (its centre) or ``(body name, position)``.
+        The upper point: a body's name (its centre) or ``(body name, position)`` with the
+        position in m behind the first axle; on a body that pitches, at most
+        :data:`MAX_LEVER_ARM` from its centre (checked when the :class:`Vehicle` is built).
     lower : str or (str, float)
         The lower point: a body as above, or a wheel's name.
     """
@@ -148,8 +186,10 @@ class Spring:
 
     def __post_init__(self):
         _checks.string("Spring name", self.name)
-        object.__setattr__(self, "stiffness", _checks.positive(f"{self.name} stiffness", self.stiffness))
-        object.__setattr__(self, "damping", _checks.non_negative(f"{self.name} damping", self.damping))
+        object.__setattr__(self, "stiffness", _bounded(f"{self.name} stiffness", self.stiffness, MAX_STIFFNESS,
+                                                       "N/m", positive=True))
+        object.__setattr__(self, "damping", _bounded(f"{self.name} damping", self.damping, MAX_DAMPING,
+                                                     "N·s/m", positive=False))
         for end in ("upper", "lower"):
             object.__setattr__(self, end, _attachment(f"spring {self.name!r}: {end}", getattr(self, end)))
         if _split(self.upper)[0] == _split(self.lower)[0]:
@@ -311,6 +351,11 @@ class Vehicle:
                     if body.pitch is not None and position is not None:
                         # a point xi ahead of the centre moves z - xi*alpha; positions grow rearward
                         xi = body.position - position
+                        if abs(xi) > MAX_LEVER_ARM:
+                            end = "upper" if sign > 0 else "lower"
+                            raise ValueError(f"spring {spring.name!r}: {end} position on {part!r} must lie within "
+                                             f"{MAX_LEVER_ARM:g} m of its centre (at {body.position:g} m), got "
+                                             f"{position:g} m, a lever arm of {abs(xi):g} m")
                         G[i, dof_index[body.pitch]] -= sign * xi
                 elif part in wheel_index and sign < 0:
                     S[i, wheel_index[part]] = 1.0
@@ -318,7 +363,7 @@ class Vehicle:
                     raise ValueError(f"spring {spring.name!r}: a wheel can only be the lower point")
                 else:
                     known = sorted(bodies) + sorted(wheel_index)
-                    raise ValueError(f"spring {spring.name!r}: unknown part {part!r}; known parts: {known}")
+                    raise UnknownNameError(f"spring {spring.name!r}: unknown part {part!r}; known parts: {known}")
         return G, S
 
     @property

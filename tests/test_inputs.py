@@ -107,7 +107,7 @@ def test_simulate_bad_t_end(beam, car, t_end):
 
 
 @pytest.mark.parametrize("n_modes, error", [(0, ValueError), (-1, ValueError), (2.5, TypeError),
-                                            ("5", TypeError), (None, TypeError)])
+                                            ("5", TypeError)])  # None: the default rule
 def test_simulate_bad_n_modes(beam, car, n_modes, error):
     with pytest.raises(error, match="n_modes"):
         tblib.simulate(tblib.models.mcfm(car), beam, speed=SPEED, n_modes=n_modes)
@@ -388,13 +388,13 @@ BAD_INPUT = [  # (id, call, error, pattern of the message)
     ("speed=5e-324", lambda: tblib.simulate(_mcfm(), tblib.Beam.skidtrask(), 5e-324), ValueError,
      r"speed = 4.94066e-324 m/s is too small: the crossing would take inf s"),
     ("t_end=1e308", lambda: tblib.simulate(_mcfm(), tblib.Beam.skidtrask(), SPEED, t_end=1e308), ValueError,
-     r"needs inf steps .* for the run length \(1e\+308 s\)"),
+     r"t_end must be at most 86400 s"),
     ("speed=1e-300", lambda: tblib.simulate(_mcfm(), tblib.Beam.skidtrask(), 1e-300), ValueError,
-     r"needs 3\.6e\+304 steps"),
+     r"speed = 1e-300 m/s is too small: the crossing would take 3\.6e\+301 s"),
     ("n_modes=100000", lambda: tblib.simulate(_mcfm(), tblib.Beam.skidtrask(), SPEED, n_modes=100000), ValueError,
      r"numbers each \(n_modes = 100000 with 1 wheel\(s\).*or hold fewer numbers a step \(fewer modes"),
     ("n_modes=10**30", lambda: tblib.simulate(_mcfm(), tblib.Beam.skidtrask(), SPEED, n_modes=10**30), ValueError,
-     r"one time step of the run length holds 7e\+30 numbers \(n_modes = 10+ "),
+     r"n_modes must be at most 1000000"),
     ("convective=np.int64(1)", lambda: tblib.simulate(_mcfm(), tblib.Beam.skidtrask(), SPEED,
                                                        convective=np.int64(1)),
      TypeError, r"convective must be True or False"),

@@ -1,5 +1,7 @@
 """Moment, shear, rotation and reactions of a run (mode-acceleration method) on Beam and Bridge."""
 
+import warnings
+
 import numpy as np
 import pytest
 
@@ -94,15 +96,33 @@ def test_reactions_converge_and_balance_the_wheels_and_the_inertia(tbdim_runs, b
 
 
 def test_reactions_of_a_damped_continuous_bridge_balance_exactly(car):
-    """ΣR = ΣF - Σ_n (∫ m φ_n) (q̈_n + 2 ζ_n ω_n q̇_n), with the exact integrals of the FE modes."""
+    """Rayleigh C = α M + β K: ΣR = ΣF - Σ_n (∫ m φ_n) (q̈_n + α q̇_n), with the exact integrals of
+    the FE modes. β K is internal (K times a rigid motion is zero): it adds no net force, so the
+    stiffness-proportional part of the modal damping must not appear in the balance."""
     three = tblib.Bridge.continuous((15.0, 20.0, 15.0), E, I, MASS, damping=0.03, rayleigh=(4.0, 30.0))
     res = tblib.simulate(tblib.models.tbdim(car), three, speed=30.0, n_modes=8)
     integral, _ = three._inertia_integrals(np.array(three.length), 8)
-    omega, zeta = three.omegas(8), three.modal_damping(8)
-    modal_inertia = (res.q_ddot + 2 * zeta * omega * res.q_dot) @ integral
+    alpha, beta = three.rayleigh_coefficients
+    assert alpha > 0.0 and beta > 0.0 and beta == three.stiffness_damping
+    modal_inertia = (res.q_ddot + alpha * res.q_dot) @ integral
     forces, _ = load_effects.wheel_forces(res)
     np.testing.assert_allclose(res.reactions.sum(axis=1), forces.sum(axis=1) - modal_inertia,
                                atol=1e-9 * res.vehicle.loads.sum())
+
+
+@pytest.mark.parametrize("n_modes", [5, 10, 30, 60, 120])
+def test_rayleigh_reactions_balance_the_load_with_any_number_of_modes(n_modes):
+    """A 100 kN force over a 25 m span with 3 % Rayleigh damping: before the fix the balance
+    missed 0.64 / 1.0 / 2.9 / 5.4 / 16.5 % of the load with 5 / 10 / 30 / 60 / 120 modes."""
+    span = tblib.Bridge.simply_supported(25.0, E, I, MASS, damping=0.03, rayleigh=(3.0, 60.0))
+    force = tblib.Vehicle("force", wheels=(tblib.Wheel("axle", 0.0, load=1e5),))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", tblib.DiscretisationWarning)  # 120 modes: the mesh, on purpose
+        res = tblib.simulate(force, span, speed=25.0, n_modes=n_modes)
+    integral, _ = span._inertia_integrals(np.array(span.length), n_modes)
+    alpha, _ = span.rayleigh_coefficients
+    expected = 1e5 * res.kinematics.on_span[:, 0] - (res.q_ddot + alpha * res.q_dot) @ integral
+    assert np.abs(res.reactions.sum(axis=1) - expected).max() < 1e-9 * 1e5
 
 
 # -- slow crossings reproduce the influence lines --------------------------------------------------
