@@ -660,7 +660,8 @@ def draw_sweep(sweeps: dict, quantity: str = "max_acceleration", limits: dict | 
     for label, sweep in sweeps.items():
         y = getattr(sweep, quantity)
         if y is None:
-            raise ValueError(f"{label}: {quantity} is not defined for {sweep.vehicle.name} (no car body)")
+            why = "no wheel carries a static load" if quantity == "max_wheel_load_variation" else "no car body"
+            raise ValueError(f"{label}: {quantity} is not defined for {sweep.vehicle.name} ({why})")
         values.append(np.asarray(y) * scale)
         ax.plot(sweep.speeds_kmh, values[-1], lw=1.0 if envelope else 1.5, label=label)
     grids = [sweep.speeds_kmh for sweep in sweeps.values()]
