@@ -197,6 +197,12 @@ MERGE_FRACTION = 1e-4
 #: times stiffer than the other (pivot 6e-8) gives f1 to about 2e-5, 1e7 times (6e-9) is refused.
 MECHANISM_PIVOT = 1e-8
 
+#: A mode n is resolved by a mesh whose elements are all shorter than 1 / this of its wavelength
+#: 2π / k_n, k_n = (ω_n² m / EI)^(1/4) the local wavenumber: Hermite cubics then give its
+#: frequency to about 1 % (measured on a uniform span: 1.1 % at 3 elements a wavelength, 0.4 %
+#: at 4, 0.1 % at 5.7, 27 % at 1).
+ELEMENTS_PER_WAVELENGTH = 3
+
 #: Largest relative residual of a mode that is returned (:func:`_mode_residuals`: about 1e-15
 #: for an accurate mode): a mode less accurate than this is left out (``max_modes`` counts the
 #: accurate ones).
@@ -331,13 +337,17 @@ class Bridge:
         if not supports or not all(isinstance(s, Support) for s in supports):
             raise _checks.ParameterTypeError("supports must be a non-empty list of tblib.Support")
         length = float(sum(s.length for s in segments))
-        elements = self.elements if isinstance(self.elements, int) and self.elements > 0 else 1
-        tolerance = MERGE_FRACTION * length / elements
+        elements = _checks.positive_int("elements", self.elements)
+        if elements > MAX_ELEMENTS:
+            raise ValueError(f"elements must be at most {MAX_ELEMENTS} (the dense eigen-analysis of "
+                             f"{2 * MAX_ELEMENTS} DOFs takes about 2 s; 100 elements give f1 to 2e-8), got {elements}")
+        on_bridge = 1e-9 * length
         supports = tuple(sorted(supports, key=lambda s: s.x))
         for s in supports:
-            if s.x < -tolerance or s.x > length + tolerance:
+            if s.x < -on_bridge or s.x > length + on_bridge:
                 raise ValueError(f"supports must lie on the bridge [0, {length:g}] m, got x = {s.x:g} m")
         xs = np.array([s.x for s in supports])
+        tolerance = MERGE_FRACTION * length / elements  # what the mesh would merge into one node
         if np.any(np.diff(xs) <= tolerance):
             raise ValueError(f"supports must be at distinct positions, got two at x = "
                              f"{xs[1:][np.diff(xs) <= tolerance][0]:g} m (they must be at least {tolerance:.3g} m "
@@ -355,10 +365,6 @@ class Bridge:
             if pair.shape != (2,) or not pair[0] < pair[1]:
                 raise ValueError(f"rayleigh must be two frequencies f_a < f_b in Hz, got {self.rayleigh!r}")
             object.__setattr__(self, "rayleigh", (float(pair[0]), float(pair[1])))
-        elements = _checks.positive_int("elements", self.elements)
-        if elements > MAX_ELEMENTS:
-            raise ValueError(f"elements must be at most {MAX_ELEMENTS} (the dense eigen-analysis of "
-                             f"{2 * MAX_ELEMENTS} DOFs takes about 2 s; 100 elements give f1 to 2e-8), got {elements}")
         object.__setattr__(self, "elements", elements)
         self._check_mechanism()
 
@@ -588,7 +594,8 @@ class Bridge:
         one (the inertia of mode n falls as 1/ω_n⁴), so this converges the deflection of a run
         to about ``tolerance`` (``tests/test_default_modes.py``); the load effects add every
         mode of the mesh (:mod:`tblib.load_effects`). At least 3 modes, at most
-        :attr:`max_modes`. Measured: one span 8 modes, two equal spans 15, three spans 20.
+        :attr:`max_modes`. Measured (100 elements): 6 modes on one span of 25 m, 14 on two, 20 on
+        three spans of 20, 25 and 20 m.
         """
         tolerance = _checks.in_range("tolerance", tolerance, 1e-12, 1.0)
         cache = self.__dict__.setdefault("_converged_modes", {})
@@ -605,6 +612,23 @@ class Bridge:
                     break
             cache[tolerance] = count
         return cache[tolerance]
+
+    def mesh_problem(self, n_modes: int) -> str | None:
+        """Why the mesh is too coarse for the first ``n_modes`` modes, or None if it is fine.
+
+        The rule: every element no longer than 1 / :data:`ELEMENTS_PER_WAVELENGTH` of the
+        local wavelength of mode ``n_modes`` (frequency to about 1 %).
+        """
+        mesh = self._mesh
+        omega = float(self.omegas(n_modes)[-1])
+        wavelength = 2.0 * np.pi / (omega**2 * mesh.m / mesh.EI) ** 0.25
+        worst = int(np.argmax(mesh.h / wavelength))
+        if mesh.h[worst] <= wavelength[worst] / ELEMENTS_PER_WAVELENGTH:
+            return None
+        return (f"the mesh of {self.n_elements} elements is too coarse for mode {n_modes} "
+                f"({omega / (2.0 * np.pi):.4g} Hz): its wavelength is {wavelength[worst]:.3g} m and an element "
+                f"{mesh.h[worst]:.3g} m; the rule is at least {ELEMENTS_PER_WAVELENGTH} elements a wavelength "
+                f"(frequency to about 1 %). Give more elements= or fewer modes")
 
     def _check_modes(self, n_modes: int) -> int:
         n_modes = _checks.positive_int("n_modes", n_modes)

@@ -95,22 +95,25 @@ def modes_used(res) -> int:
     return res.n_modes if res.load_effect_modes is None else max(res.n_modes, res.load_effect_modes)
 
 
-def _dynamic_parts(res) -> tuple[np.ndarray, np.ndarray]:
-    """The dynamic residual of every mode the load effects sum, and its velocity, (nt, n) each.
+def _dynamic_parts(res, internal: bool) -> np.ndarray:
+    """The dynamic part of every mode the load effects sum, (nt, n): the modal residual, plus
+    β q̇ where ``internal`` (a force, which carries the internal damping of a Rayleigh β K).
 
     The run's own modes first, then (a Bridge) the higher modes integrated one way: cached on
     the result, computed at the first load effect asked for.
     """
     cache = res.__dict__
     if "_dynamic_parts" not in cache:
-        beam, N, total = res.beam, res.n_modes, modes_used(res)
+        N, total = res.n_modes, modes_used(res)
         residual, velocity = _modal_residual(res), res.q_dot
         if total > N:
             high_residual, high_velocity = _higher_modes(res, N, total)
             residual = np.concatenate([residual, high_residual], axis=1)
             velocity = np.concatenate([velocity, high_velocity], axis=1)
         cache["_dynamic_parts"] = (residual, velocity)
-    return cache["_dynamic_parts"]
+    residual, velocity = cache["_dynamic_parts"]
+    beta = res.beam.stiffness_damping
+    return residual + beta * velocity if internal and beta else residual
 
 
 def _higher_modes(res, first: int, total: int) -> tuple[np.ndarray, np.ndarray]:
@@ -155,11 +158,6 @@ def _uncoupled_newmark(f, stiffness, damping, dt, beta, gamma):  # pragma: no co
     return q, v
 
 
-def _internal_damping(res) -> float:
-    """β of C = α M + β K (s): the part of the damping that is internal (0 without Rayleigh)."""
-    return float(getattr(res.beam, "stiffness_damping", 0.0))
-
-
 def wheel_forces(res) -> tuple[np.ndarray, np.ndarray]:
     """Contact forces of the wheels on the bridge (zero off it), N, and their positions (m, 0 off it)."""
     kin = res.kinematics
@@ -190,11 +188,7 @@ def load_effect(res, kind: str, x) -> np.ndarray:
     forces, positions = _on_span(res)
     static = _static_part(res, kind, x, forces, positions)
     modal = res.beam.modal_effect(kind, x, modes_used(res))        # (*x, n)
-    residual, velocity = _dynamic_parts(res)
-    dynamic = residual
-    beta = _internal_damping(res)
-    if beta and kind in ("moment", "shear"):  # forces carry the internal damping stress
-        dynamic = residual + beta * velocity
+    dynamic = _dynamic_parts(res, internal=kind in ("moment", "shear"))
     return static + np.einsum("tn,...n->t...", dynamic, modal)
 
 
@@ -209,7 +203,4 @@ def reactions(res) -> np.ndarray:
     """Upward reaction of every support over the run, (nt, n_supports), N, mode-acceleration."""
     forces, positions = _on_span(res)
     static = np.einsum("tj,tjk->tk", forces, res.beam.static_reactions(positions))
-    residual, velocity = _dynamic_parts(res)
-    beta = _internal_damping(res)
-    dynamic = residual + beta * velocity if beta else residual
-    return static + dynamic @ res.beam.modal_reactions(modes_used(res)).T
+    return static + _dynamic_parts(res, internal=True) @ res.beam.modal_reactions(modes_used(res)).T

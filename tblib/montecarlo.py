@@ -124,11 +124,6 @@ class _Task:
     dt: float
 
 
-def _car_body_dofs(vehicle: Vehicle) -> list[int]:
-    """Indices of the car-body heave DOFs (``z``, or ``z_…`` in a train) among ``vehicle.dof_names``."""
-    return [i for i, name in enumerate(vehicle.dof_names) if name == "z" or name.startswith("z_")]
-
-
 def max_wheel_load_variation(res) -> float | None:
     """Peak |F_j(t) - P_j| / |P_j| of one run over the wheels on the span, (-).
 
@@ -159,7 +154,7 @@ def peaks_on_bridge(res) -> dict[str, float | bool | None]:
     band = beam.frequencies(res.n_modes) <= eurocode.acceleration_frequency_limit(beam) * (1.0 + 1e-12)
     # the point of Result.midspan: the middle of the span, or of a bridge's longest span
     shape = beam.mode_shapes(getattr(beam, "midspan_position", beam.span / 2.0), res.n_modes)
-    car_bodies = _car_body_dofs(res.vehicle)
+    car_bodies = res.vehicle.car_body_dofs
     return {"max_deflection": float(np.abs(res.q[on] @ shape).max()),
             "max_acceleration": float(np.abs(res.q_ddot[on][:, band] @ shape[band]).max()),
             "max_car_body_acceleration": float(np.abs(res.y_ddot[on][:, car_bodies]).max()) if car_bodies else None,

@@ -34,13 +34,6 @@ THESIS_MODES = 5
 #: step of 20 ms is 18 steps of the Skidträsk Bridge's first period, 1 %).
 STEPS_PER_PERIOD = 8
 
-#: A mode n is resolved by a mesh whose elements are all shorter than 1 / this of its wavelength
-#: 2π / k_n, k_n = (ω_n² m / EI)^(1/4) the local wavenumber: Hermite cubics then give its
-#: frequency to about 1 % (measured on a uniform span: 1.1 % at 3 elements a wavelength, 0.4 %
-#: at 4, 0.1 % at 5.7, 27 % at 1).
-ELEMENTS_PER_WAVELENGTH = 3
-
-
 def default_modes(beam: BridgeModel) -> tuple[int, str]:
     """The number of modes a run keeps when ``n_modes`` is not given, and the rule, in words.
 
@@ -68,8 +61,8 @@ def check_resolution(beam: BridgeModel, n_modes: int, dt: float, speed: float, w
 
     The rules: at least :data:`STEPS_PER_PERIOD` steps in a period of the first mode (the one
     that carries the deflection) unless the crossing is quasi-static for it (speed parameter
-    below :data:`QUASI_STATIC_SPEED_PARAMETER`), and elements no longer than
-    1 / :data:`ELEMENTS_PER_WAVELENGTH` of the wavelength of the highest mode kept.
+    below :data:`QUASI_STATIC_SPEED_PARAMETER`), and a Bridge's mesh fine enough for the highest
+    mode kept (:meth:`tblib.Bridge.mesh_problem`).
     """
     f1 = float(beam.frequencies(1)[0])
     period = 1.0 / f1
@@ -79,17 +72,9 @@ def check_resolution(beam: BridgeModel, n_modes: int, dt: float, speed: float, w
                       f"fewer than {STEPS_PER_PERIOD}, so {what} is off by more than about 5 % (Newmark lengthens a "
                       f"period T by (pi dt / T)^2 / 3). Use dt <= {period / STEPS_PER_PERIOD:.3g} s",
                       _checks.DiscretisationWarning, stacklevel=3)
-    mesh = getattr(beam, "_mesh", None)
-    if mesh is not None:
-        omega = float(beam.omegas(n_modes)[-1])
-        wavelength = 2.0 * np.pi / (omega**2 * mesh.m / mesh.EI) ** 0.25
-        worst = int(np.argmax(mesh.h / wavelength))
-        if mesh.h[worst] > wavelength[worst] / ELEMENTS_PER_WAVELENGTH:
-            warnings.warn(f"the mesh of {beam.n_elements} elements is too coarse for mode {n_modes} "
-                          f"({omega / (2.0 * np.pi):.4g} Hz): its wavelength is {wavelength[worst]:.3g} m and an "
-                          f"element {mesh.h[worst]:.3g} m; the rule is at least {ELEMENTS_PER_WAVELENGTH} elements a "
-                          f"wavelength (frequency to about 1 %). Give more elements= or fewer modes",
-                          _checks.DiscretisationWarning, stacklevel=3)
+    problem = beam.mesh_problem(n_modes) if hasattr(beam, "mesh_problem") else None  # a Beam has no mesh
+    if problem:
+        warnings.warn(problem, _checks.DiscretisationWarning, stacklevel=3)
 
 
 def time_grid(vehicle: Vehicle, beam: BridgeModel, speed: float, dt: float, t_end: float | None,
@@ -219,5 +204,5 @@ def check_finite(solution, vehicle: Vehicle, dt: float) -> None:
                    if k.size else "")
         raise _checks.NonFiniteResultError(
             f"the integration overflowed to NaN or infinity at dt = {dt:g} s{springs}: the inputs are out of "
-            f"the range a double can hold (a stiffness, damping or load too large, e.g. 1e300). Use physical "
-            f"values (springs below about 1e12 N/m, dampers below 1e9 N s/m)")
+            f"the range a double can hold (a stiffness, damping, mass or load too large or too small). Use "
+            f"physical values")

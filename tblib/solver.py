@@ -146,23 +146,23 @@ STIFFNESS_RATIO_LIMIT = 1e6
 def stiffness_ratio(system, dt: float, beta: float) -> float:
     """βΔt² λ_max(K_yy, M_v) of a :class:`tblib.assembly.System` (Gershgorin bound; 0 without
     vehicle DOFs): how far the stiffest spring term of a step exceeds the masses it moves."""
-    parts = system.constant_parts
-    N = system.n_modes
-    if system.size == N:
-        return 0.0
-    K, M = parts.K0[N:, N:], parts.M0[N:, N:]
-    return float(beta * dt**2 * np.max(np.abs(K).sum(axis=1) / np.diag(M)))
+    return _vehicle_ratio(system, system.constant_parts.K0, beta * dt**2)
 
 
 def damping_ratio(system, dt: float, gamma: float) -> float:
     """γΔt c / m of the strongest damper of a :class:`tblib.assembly.System` against the vehicle
     masses (Gershgorin bound, as :func:`stiffness_ratio`; 0 without vehicle DOFs)."""
-    parts = system.constant_parts
+    return _vehicle_ratio(system, system.constant_parts.C0, gamma * dt)
+
+
+def _vehicle_ratio(system, matrix: np.ndarray, scale: float) -> float:
+    """scale · max over the vehicle rows of Σ |matrix row| / mass: a Gershgorin bound of the
+    vehicle block of ``matrix`` against the vehicle masses (0 without vehicle DOFs)."""
     N = system.n_modes
     if system.size == N:
         return 0.0
-    C, M = parts.C0[N:, N:], parts.M0[N:, N:]
-    return float(gamma * dt * np.max(np.abs(C).sum(axis=1) / np.diag(M)))
+    block, M = matrix[N:, N:], system.constant_parts.M0[N:, N:]
+    return float(scale * np.max(np.abs(block).sum(axis=1) / np.diag(M)))
 
 
 def check_conditioning(system, dt: float, beta: float, gamma: float = 0.5) -> None:

@@ -19,7 +19,7 @@ from . import _checks, eurocode, models
 from .beam import Beam, _harmonics
 from .bridge import BridgeModel, check_bridge
 from .carriage import Carriage
-from .montecarlo import _car_body_dofs, max_wheel_load_variation
+from .montecarlo import max_wheel_load_variation
 from .results import Result
 from .simulation import history_width, simulate
 from .vehicle import UnknownNameError, Vehicle
@@ -347,7 +347,8 @@ def _dynamic_sweep(vehicle, beam, speeds, durations, n_modes, dt, band, convecti
     from .results import Result
     from .solver import newmark
 
-    car_bodies = _car_body_dofs(vehicle)
+    car_bodies = vehicle.car_body_dofs
+    loaded = bool(np.any(vehicle.loads != 0.0))  # else the wheel-load variation is not defined
     order = np.argsort(durations)[::-1]  # similar durations together: little wasted time
     longest = int(np.ceil(durations.max() / dt)) + 1
     group = int(np.clip(_SWEEP_BUDGET // (longest * vehicle.n_wheels * n_modes), 1, _SWEEP_GROUP))
@@ -373,12 +374,11 @@ def _dynamic_sweep(vehicle, beam, speeds, durations, n_modes, dt, band, convecti
             peaks["max_acceleration"][index] = np.abs(res.q_ddot[:, band] @ midspan_shape[band]).max()
             if car_bodies:
                 peaks["max_car_body_acceleration"][index] = np.abs(res.y_ddot[:, car_bodies]).max()
-            variation = max_wheel_load_variation(res)
-            if variation is not None:
-                peaks["max_wheel_load_variation"][index] = variation
+            if loaded:
+                peaks["max_wheel_load_variation"][index] = max_wheel_load_variation(res)
     if not car_bodies:
         peaks["max_car_body_acceleration"] = None
-    if variation is None:  # no wheel carries a static load: the same for every speed
+    if not loaded:
         peaks["max_wheel_load_variation"] = None
     return peaks
 

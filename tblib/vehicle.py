@@ -267,6 +267,11 @@ class Vehicle:
         return tuple(name for body in self.bodies for name in body.dofs)
 
     @property
+    def car_body_dofs(self) -> list[int]:
+        """Indices in :attr:`dof_names` of the car-body heave DOFs (``z``, or ``z_…`` in a train)."""
+        return [i for i, name in enumerate(self.dof_names) if name == "z" or name.startswith("z_")]
+
+    @property
     def n_dofs(self) -> int:
         return len(self.dof_names)
 
